@@ -1,0 +1,36 @@
+"""One exception hierarchy for collsim.
+
+Every error a user can cause derives from :class:`CollsimError`; the CLI maps it to a one-line
+message and exit code 2 (``--debug`` shows the traceback).  Kernels never raise: a case that fails
+numerically gets a status code in its result row instead (see ``collsim.kernels.layout``).
+"""
+
+
+class CollsimError(Exception):
+    """Base class of every error collsim raises on purpose."""
+
+    exit_code = 2
+
+
+class ScenarioError(CollsimError, ValueError):
+    """A scenario (or sweep) file is malformed or non-physical.
+
+    The message names the TOML key path, the rule, the given value and what would be valid.
+    """
+
+    def __init__(self, key: str, rule: str, value=None, allowed: str | None = None):
+        self.key, self.rule, self.value, self.allowed = key, rule, value, allowed
+        msg = f"{key}: {rule}"
+        if value is not None:
+            msg += f" (got {value!r})"
+        if allowed:
+            msg += f"; allowed: {allowed}"
+        super().__init__(msg)
+
+
+class ScenarioFileError(CollsimError, OSError):
+    """A scenario file cannot be read or is not valid TOML."""
+
+
+class OutputError(CollsimError, OSError):
+    """Results cannot be written where asked."""

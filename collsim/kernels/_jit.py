@@ -1,0 +1,43 @@
+"""The one place where Numba options live.
+
+- ``cache=True``: compiled machine code is kept on disk, so only the first run on a machine pays
+  the compile time.  Numba invalidates a cached function only when *its own* source file changes,
+  not when a function it calls (in another file) does; so the cache folder is keyed by a hash of
+  all kernel sources (``__pycache__/numba-<hash>`` beside them, unless ``NUMBA_CACHE_DIR`` is set):
+  an edited kernel can never run stale machine code;
+- ``fastmath=False``: IEEE semantics, so the same inputs give the same bits on every run, thread
+  count and chunking (results are reproducible to the last bit);
+- ``error_model="numpy"``: division by zero gives inf/nan (caught as status ``non_finite``)
+  instead of raising inside a kernel;
+- ``nogil=True``: kernels release the GIL (threads of a Dask worker can run them side by side).
+"""
+import hashlib
+import os
+from pathlib import Path
+
+import numba
+
+JIT_OPTIONS = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", boundscheck=False)
+
+
+def _kernel_source_hash() -> str:
+    h = hashlib.sha256(numba.__version__.encode())
+    for p in sorted(Path(__file__).parent.glob("*.py")):
+        h.update(p.name.encode())
+        h.update(p.read_bytes())
+    return h.hexdigest()[:16]
+
+
+if not os.environ.get("NUMBA_CACHE_DIR"):
+    numba.config.CACHE_DIR = str(Path(__file__).parent / "__pycache__" / f"numba-{_kernel_source_hash()}")
+
+
+def jit(fn=None, **overrides):
+    """``numba.njit`` with collsim's options; usable as ``@jit`` or ``@jit(parallel=True)``."""
+    opts = {**JIT_OPTIONS, **overrides}
+    if fn is None:
+        return lambda f: numba.njit(**opts)(f)
+    return numba.njit(**opts)(fn)
+
+
+prange = numba.prange

@@ -1,0 +1,15 @@
+"""The batch kernel: a thin ``prange`` loop over cases around :func:`simulate_case`."""
+import numpy as np
+
+from ._jit import jit, prange
+from .case import simulate_case
+from .layout import N_TS
+
+
+@jit(parallel=True)
+def simulate_batch(ship_table, ship_a, ship_b, case_table, out, status, path):
+    """Run every case of a packed batch in parallel; each case writes only its own rows."""
+    n = case_table.shape[0]
+    for i in prange(n):
+        ts = np.empty((0, N_TS))
+        status[i] = simulate_case(ship_table[ship_a[i]], ship_table[ship_b[i]], case_table[i], out[i], path[i], ts)

@@ -1,0 +1,236 @@
+"""Named slots of every packed array, shared by ``collsim.pack`` and the kernels.
+
+Packed inputs of a batch (built by ``collsim.pack``, read by ``simulate_batch``)::
+
+    ship_table  float64[n_ships, N_SHIP]   one row per *distinct* ship (dimensions, mass matrix,
+                                           its inverse, hydrostatics, drag, bow); later issues
+                                           append radiation / sloshing / girder slots
+    case_table  float64[n_cases, N_CASE]   one row per case (collision, side, environment, solver)
+    ship_a      int64[n_cases]             row of ship_table for the striking ship A
+    ship_b      int64[n_cases]             row of ship_table for the struck ship B
+
+Outputs::
+
+    out         float64[n_cases, N_OUT]    energies and damage measures (OUT_* slots)
+    status      int64[n_cases]             STATUS_* code
+    path        float64[n_cases, PATH_N, 2] bulb-tip path in B's frame (x from midship, depth)
+    ts          float64[n_rows, N_TS]      time series of one case (single runs only)
+
+State vector of one case (integrated by DP5)::
+
+    [ A: x y z φ θ ψ u v w p q r | B: same | work accumulators W_* ]
+      0 .. 11                      12 .. 23   24 .. N_STATE-1
+
+Every index below is a module constant (Numba freezes module globals at compile time).
+"""
+
+
+class _Slots:
+    def __init__(self):
+        self.n = 0
+
+    def take(self, k: int = 1) -> int:
+        i = self.n
+        self.n += k
+        return i
+
+
+# ---------------------------------------------------------------- ship table
+_s = _Slots()
+SH_L = _s.take()            # waterline length [m]
+SH_B = _s.take()            # breadth [m]
+SH_D = _s.take()            # depth [m]
+SH_T = _s.take()            # draught [m]
+SH_KG = _s.take()           # COG above keel [m]
+SH_LCG = _s.take()          # COG forward of midship [m]
+SH_MASS = _s.take()         # displacement mass [kg]
+SH_M = _s.take(36)          # generalised mass M = M_RB + A (6×6, row-major)
+SH_MINV = _s.take(36)       # M⁻¹
+SH_C33 = _s.take()          # heave restoring ρgA_w [N/m]
+SH_C35 = _s.take()          # heave–pitch coupling ρgA_w·x_f [N]
+SH_C44 = _s.take()          # roll restoring ρg∇GM_T [N m]
+SH_C55 = _s.take()          # pitch restoring ρg∇GM_L [N m]
+SH_WETTED = _s.take()       # wetted surface [m2]
+SH_CD = _s.take()           # sectional cross-flow drag coefficient
+SH_X_AFT = _s.take()        # aft end of the waterline, body x [m]
+SH_X_FWD = _s.take()        # fore end of the waterline, body x [m]
+SH_BOW_A = _s.take()        # paraboloid a [m]
+SH_BOW_B = _s.take()        # paraboloid b [m]
+SH_BOW_C = _s.take()        # paraboloid c [m]
+SH_BOW_LEN = _s.take()      # usable axial length [m]
+SH_TIP_X = _s.take()        # tip, body x [m]
+SH_TIP_Z = _s.take()        # tip, body z [m]
+N_SHIP = _s.n
+
+# ---------------------------------------------------------------- case table
+_s = _Slots()
+CP_SPEED = _s.take()        # A's initial surge speed [m/s]
+CP_ANGLE = _s.take()        # collision angle β [rad]
+CP_X_CONTACT = _s.take()    # contact point on B, body x [m] (= e·L_B − lcg_B)
+CP_STRUCK_SPEED = _s.take() # B's initial surge speed [m/s]
+CP_DT = _s.take()           # time step [s]
+CP_N_STEPS = _s.take()      # maximum number of steps (max_duration / dt)
+CP_RHO = _s.take()          # water density [kg/m3]
+CP_NU = _s.take()           # kinematic viscosity [m2/s]
+CP_G = _s.take()            # gravity [m/s2]
+CP_SIGMA = _s.take()        # crushing strength σ_c [Pa]
+CP_MU = _s.take()           # friction coefficient
+CP_SPRINGBACK = _s.take()   # elastic recovery distance [m]
+CP_DRAG = _s.take()         # 1.0: drag and surge friction on
+CP_RESTORING = _s.take()    # 1.0: hydrostatic restoring on
+CP_STAGE_CONTACT = _s.take()  # 1.0: contact re-evaluated at every DP5 stage
+CP_OUTPUT_INTERVAL = _s.take()  # time-series sampling, in steps
+CP_N_ELEMENTS = _s.take()   # contact elements across the bulb at its usable length
+CP_SLIDE = _s.take()        # sliding allowance of the crush grid [m]
+CP_ROLL_LIMIT = _s.take()   # roll limit [rad]
+N_CASE = _s.n
+
+# ---------------------------------------------------------------- state vector
+N_SHIP_STATE = 12
+ST_A = 0                    # offset of ship A's 12 states
+ST_B = 12                   # offset of ship B's 12 states
+# within a ship's block
+S_X, S_Y, S_Z, S_PHI, S_THETA, S_PSI = 0, 1, 2, 3, 4, 5
+S_NU = 6                    # u v w p q r at 6..11
+_s = _Slots()
+_s.n = 24
+W_CONTACT = _s.take()       # energy absorbed by the contact (normal + friction) [J]
+W_FRICTION = _s.take()      # of which friction [J]
+W_DRAG_A = _s.take()        # work of drag and surge friction on A [J]
+W_DRAG_B = _s.take()
+W_REST_A = _s.take()        # work against hydrostatic restoring (stored energy) [J]
+W_REST_B = _s.take()
+W_RAD_A = _s.take()         # radiation damping work (issue 3) [J]
+W_RAD_B = _s.take()
+W_SLOSH = _s.take()         # sloshing energy (issue 4) [J]
+W_BEND = _s.take()          # hull-girder bending energy (issue 4) [J]
+N_STATE = _s.n
+N_ERR_STATE = 24            # states entering the DP5 error norm (the ships' motions)
+
+# ---------------------------------------------------------------- held forces (per step)
+_s = _Slots()
+HF_CONTACT_A = _s.take(6)   # contact wrench on A, A body frame (F, G about COG)
+HF_CONTACT_B = _s.take(6)   # contact wrench on B, B body frame
+HF_FRICTION_A = _s.take(6)  # friction part of the contact wrench on A
+HF_FRICTION_B = _s.take(6)
+HF_DRAG_A = _s.take(6)      # drag wrench on A
+HF_DRAG_B = _s.take(6)
+HF_VREG = _s.take()         # friction regularisation speed [m/s]
+N_HELD = _s.n
+
+# ---------------------------------------------------------------- contact diagnostics
+_s = _Slots()
+CD_NSUM = _s.take()         # Σ σ·m·|S| over elements: scalar normal-force sum [N]
+CD_FN = _s.take()           # force on B along the side's inward normal [N]
+CD_FT = _s.take()           # tangential (in-plane) force on B [N]
+CD_FX = _s.take(3)          # force on B, B frame [N]
+CD_MX = _s.take(3)          # moment on B about its COG, B frame [N m]
+CD_PEN = _s.take()          # penetration: deepest bulb point below the side plane [m]
+CD_TIP_X = _s.take()        # tip in B frame: x from midship [m]
+CD_TIP_Y = _s.take()        # tip depth below the side plane [m]
+CD_TIP_Z = _s.take()        # tip height above B's keel [m]
+CD_OVERRUN = _s.take()      # 1.0 if the side reaches the bulb's usable length
+CD_GRID_OUT = _s.take()     # 1.0 if the contact left the crush grid
+CD_ACTIVE = _s.take()       # number of elements carrying traction
+CD_DX_MIN = _s.take()       # extents of the elements crushing foam in this evaluation (B frame,
+CD_DX_MAX = _s.take()       #  x from midship, z above keel); +inf/-inf when none
+CD_DZ_MIN = _s.take()
+CD_DZ_MAX = _s.take()
+CD_VN = _s.take()           # normal approach speed of the deepest bulb point [m/s] (+ = inwards)
+CD_QX = _s.take(3)          # deepest bulb point, A body frame [m]
+N_DIAG = _s.n
+
+# ---------------------------------------------------------------- contact grid geometry
+_s = _Slots()
+GG_O = _s.take(3)           # grid origin in B frame (initial contact point) [m]
+GG_E1 = _s.take(3)          # in-plane unit vectors of the grid (B frame)
+GG_E2 = _s.take(3)
+GG_D0 = _s.take(3)          # column direction: A's bulb axis at t = 0, in B frame
+GG_N = _s.take(3)           # side's inward unit normal (B frame)
+GG_PLANE = _s.take()        # plane offset: depth(p) = N·p + PLANE
+GG_U0 = _s.take()           # lower corner of the grid in (u, w) [m]
+GG_W0 = _s.take()
+GG_DU = _s.take()           # cell size [m]
+GG_DW = _s.take()
+GG_NU = _s.take()           # number of cells
+GG_NW = _s.take()
+GG_Z_KEEL = _s.take()       # B's keel and deck, B frame z [m]
+GG_Z_DECK = _s.take()
+N_GRID = _s.n
+
+# ---------------------------------------------------------------- result row
+_s = _Slots()
+OUT_AVAILABLE = _s.take()
+OUT_DEFORMATION = _s.take()
+OUT_PLASTIC = _s.take()
+OUT_ELASTIC = _s.take()
+OUT_FRICTION = _s.take()
+OUT_KE_A = _s.take()
+OUT_KE_B = _s.take()
+OUT_RAD_A = _s.take()
+OUT_RAD_B = _s.take()
+OUT_DRAG_A = _s.take()
+OUT_DRAG_B = _s.take()
+OUT_RESTORING = _s.take()
+OUT_SLOSHING = _s.take()
+OUT_BENDING = _s.take()
+OUT_BALANCE = _s.take()
+OUT_MAX_ERR = _s.take()
+OUT_MAX_PEN = _s.take()
+OUT_DX_MIN = _s.take()
+OUT_DX_MAX = _s.take()
+OUT_DLEN = _s.take()
+OUT_DZ_MIN = _s.take()
+OUT_DZ_MAX = _s.take()
+OUT_TIP_X_END = _s.take()
+OUT_TIP_Y_END = _s.take()
+OUT_MAX_FN = _s.take()
+OUT_MAX_FT = _s.take()
+OUT_CONTACT_DUR = _s.take()
+OUT_SLIDE = _s.take()
+OUT_END_TIME = _s.take()    # time at which the run ended [s]
+OUT_N_STEPS = _s.take()
+OUT_TS_ROWS = _s.take()     # rows written to the time series
+OUT_MAX_BALANCE = _s.take() # max |balance residual| over the run (relative)
+N_OUT = _s.n
+
+PATH_N = 64                 # points of the resampled penetration path
+
+# ---------------------------------------------------------------- time series columns
+_s = _Slots()
+TS_T = _s.take()
+TS_A = _s.take(12)          # A: x y z φ θ ψ u v w p q r (inertial position, Euler angles, body velocities)
+TS_B = _s.take(12)          # B: same
+TS_FN = _s.take()
+TS_FT = _s.take()
+TS_FX = _s.take(3)          # contact force on B, B frame
+TS_MX = _s.take(3)          # contact moment on B about its COG, B frame
+TS_PEN = _s.take()
+TS_TIP_X = _s.take()
+TS_TIP_Y = _s.take()
+TS_E_DEF = _s.take()        # cumulative contact work
+TS_E_FRIC = _s.take()
+TS_E_KIN_A = _s.take()
+TS_E_KIN_B = _s.take()
+TS_E_RAD_A = _s.take()
+TS_E_RAD_B = _s.take()
+TS_E_DRAG_A = _s.take()
+TS_E_DRAG_B = _s.take()
+TS_E_REST = _s.take()
+TS_E_SLOSH = _s.take()
+TS_E_BEND = _s.take()
+TS_BALANCE = _s.take()
+N_TS = _s.n
+
+# ---------------------------------------------------------------- status codes
+STATUS_OK = 0
+STATUS_NON_FINITE = 1
+STATUS_ROLL_LIMIT = 2
+STATUS_BOW_OVERRUN = 3
+STATUS_MAX_DURATION = 4
+STATUS_GRID_EXCEEDED = 5
+STATUS_NO_CONTACT = 6
+STATUS_NAMES = ("ok", "non_finite", "roll_limit", "bow_overrun", "max_duration", "contact_grid_exceeded",
+                "no_contact")
+
+del _s

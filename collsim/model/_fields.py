@@ -1,0 +1,165 @@
+"""Field declarations and checks shared by the frozen model dataclasses.
+
+A field carries its unit and its rule as dataclass metadata; ``check(obj)`` (called from each
+``__post_init__``) enforces type, finiteness and rule and raises :class:`ScenarioError` naming the
+key path.  The key path of an object is its ``key`` attribute (e.g. ``"striking.bow"``), set by
+the loader and excluded from equality and hashing.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any, Callable
+
+from ..errors import ScenarioError
+
+MODEL = dataclasses.dataclass(frozen=True, slots=True, kw_only=True)
+
+
+class Rule:
+    """A predicate with a human description used in error messages."""
+
+    def __init__(self, pred: Callable[[Any], bool], text: str):
+        self.pred, self.text = pred, text
+        #: the condition alone ("> 0", "in [0, 1]", "one of 'a', 'b'"), for the "allowed" part
+        self.cond = text.removeprefix("must be ").removeprefix("must ")
+
+    def __call__(self, v) -> bool:
+        return self.pred(v)
+
+
+def positive() -> Rule:
+    return Rule(lambda v: v > 0, "must be > 0")
+
+
+def nonneg() -> Rule:
+    return Rule(lambda v: v >= 0, "must be >= 0")
+
+
+def closed(lo: float, hi: float) -> Rule:
+    return Rule(lambda v: lo <= v <= hi, f"must be in [{lo:g}, {hi:g}]")
+
+
+def open_(lo: float, hi: float) -> Rule:
+    return Rule(lambda v: lo < v < hi, f"must be in ({lo:g}, {hi:g})")
+
+
+def one_of(*choices) -> Rule:
+    return Rule(lambda v: v in choices, "must be one of " + ", ".join(repr(c) for c in choices))
+
+
+def fld(default=dataclasses.MISSING, *, kind: type | tuple = float, unit: str = "", rule: Rule | None = None,
+        length: int | None = None, doc: str = "", optional: bool = False):
+    """Declare a model field.  ``kind`` is float, int, bool, str or tuple (of floats, ``length``)."""
+    md = dict(kind=kind, unit=unit, rule=rule, length=length, doc=doc, optional=optional)
+    if isinstance(default, (list, tuple)):
+        return dataclasses.field(default=tuple(default), metadata=md)
+    return dataclasses.field(default=default, metadata=md)
+
+
+def keyfield(name: str):
+    return dataclasses.field(default=name, compare=False, repr=False, metadata=dict(kind="key"))
+
+
+def _allowed(md) -> str:
+    unit = f" [{md['unit']}]" if md["unit"] else ""
+    r = md["rule"]
+    if md["kind"] is tuple:
+        base = f"a list of {md['length']} finite numbers"
+        return base + (f", each {r.cond}" if r else "") + unit
+    if md["kind"] is float:
+        return "a finite number" + (f" {r.cond}" if r else "") + unit
+    if md["kind"] is int:
+        return "an integer" + (f" {r.cond}" if r else "")
+    if md["kind"] is bool:
+        return "true or false"
+    if md["kind"] is str:
+        return r.cond if r else "a string"
+    return ""
+
+
+def join(key: str, name: str) -> str:
+    """Dotted key path: join("striking", "bow") == "striking.bow"; join("", "format") == "format"."""
+    return f"{key}.{name}" if key else name
+
+
+def check(obj) -> None:
+    """Type-, finiteness- and rule-check every declared field of a model object."""
+    for f in dataclasses.fields(obj):
+        md = f.metadata
+        kind = md.get("kind")
+        if kind in (None, "key", "nested"):
+            continue
+        v = getattr(obj, f.name)
+        key = join(obj.key, f.name)
+        if v is None and md.get("optional"):
+            continue
+        if kind is float:
+            if isinstance(v, bool) or not isinstance(v, (int, float)):
+                raise ScenarioError(key, "wrong type", v, _allowed(md))
+            if not math.isfinite(v):
+                raise ScenarioError(key, "must be finite", v, _allowed(md))
+            object.__setattr__(obj, f.name, float(v))
+        elif kind is int:
+            if isinstance(v, bool) or not isinstance(v, int):
+                raise ScenarioError(key, "wrong type", v, _allowed(md))
+        elif kind is bool:
+            if not isinstance(v, bool):
+                raise ScenarioError(key, "wrong type", v, _allowed(md))
+        elif kind is str:
+            if not isinstance(v, str):
+                raise ScenarioError(key, "wrong type", v, _allowed(md))
+        elif kind is tuple:
+            if not isinstance(v, (list, tuple)) or len(v) != md["length"]:
+                raise ScenarioError(key, f"must be a list of {md['length']} numbers", v, _allowed(md))
+            for x in v:
+                if isinstance(x, bool) or not isinstance(x, (int, float)):
+                    raise ScenarioError(key, "wrong type of element", v, _allowed(md))
+                if not math.isfinite(x):
+                    raise ScenarioError(key, "elements must be finite", v, _allowed(md))
+            v = tuple(float(x) for x in v)
+            object.__setattr__(obj, f.name, v)
+        r = md.get("rule")
+        if r is not None:
+            vals = v if kind is tuple else (v,)
+            for x in vals:
+                if not r(x):
+                    raise ScenarioError(key, r.text, v, _allowed(md))
+
+
+def from_mapping(cls, data: Any, key: str, nested: dict[str, Callable] | None = None):
+    """Build a model object from a TOML table: unknown keys and missing required keys are errors.
+
+    ``nested`` maps a field name to a builder ``(value, key_path) -> object`` for sub-tables.
+    """
+    if not isinstance(data, dict):
+        raise ScenarioError(key, "must be a table", data, f"a TOML table [{key}]")
+    nested = nested or {}
+    names = {f.name: f for f in dataclasses.fields(cls) if f.metadata.get("kind") != "key"}
+    unknown = sorted(set(data) - set(names))
+    if unknown:
+        raise ScenarioError(join(key, unknown[0]), "unknown key", None,
+                            "one of " + ", ".join(sorted(names)))
+    kwargs = {}
+    for name, f in names.items():
+        sub = join(key, name)
+        if name in data:
+            v = data[name]
+            kwargs[name] = nested[name](v, sub) if name in nested else v
+        elif f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
+            raise ScenarioError(sub, "missing required key", None, _allowed(f.metadata) or "a table")
+    return cls(key=key, **kwargs)
+
+
+def to_mapping(obj) -> Any:
+    """Canonical plain-data form of a model object (used for hashing and provenance)."""
+    if dataclasses.is_dataclass(obj):
+        out = {}
+        for f in dataclasses.fields(obj):
+            if f.metadata.get("kind") == "key":
+                continue
+            out[f.name] = to_mapping(getattr(obj, f.name))
+        return out
+    if isinstance(obj, (list, tuple)):
+        return [to_mapping(x) for x in obj]
+    return obj

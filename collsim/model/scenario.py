@@ -1,0 +1,257 @@
+"""The whole scenario: environment, two ships, collision, solver settings; TOML loader.
+
+``load_scenario(path)`` reads a scenario file (FORMATS.md), validates every key and returns a
+frozen :class:`Scenario`.  Errors name the key path, the rule, the value and what is allowed.
+"""
+from __future__ import annotations
+
+import copy
+import dataclasses
+import hashlib
+import json
+import math
+import tomllib
+from pathlib import Path
+from typing import Any
+
+from ..errors import ScenarioError, ScenarioFileError
+from ._fields import MODEL, Rule, check, fld, from_mapping, keyfield, nonneg, one_of, open_, positive, to_mapping
+from .ship import Bow, HullGirder, Ship, Side, build_tanks
+
+FORMAT_VERSION = 1
+#: Full-scale length of the thesis's inland tankers (λ = 35 × 2.29 m): the time step that converged
+#: there (10 ms) is Froude-scaled to other ship sizes by sqrt(L_B / FULL_SCALE_LENGTH).
+FULL_SCALE_LENGTH = 80.15
+FULL_SCALE_TIME_STEP = 0.010
+FULL_SCALE_MAX_DURATION = 30.0
+
+
+@MODEL
+class Environment:
+    key: str = keyfield("environment")
+    water_density: float = fld(1025.0, kind=float, unit="kg/m3", rule=positive())
+    kinematic_viscosity: float = fld(1.19e-6, kind=float, unit="m2/s", rule=positive())
+    gravity: float = fld(9.81, kind=float, unit="m/s2", rule=positive())
+
+    def __post_init__(self):
+        check(self)
+
+
+@MODEL
+class Collision:
+    """Initial conditions (PHYSICS.md §1): speed of A, angle β, eccentricity on B, speed of B."""
+
+    key: str = keyfield("collision")
+    speed: float = fld(kind=float, unit="m/s", rule=positive(), doc="striking ship's initial speed")
+    angle: float = fld(kind=float, unit="deg", rule=open_(0.0, 180.0), doc="β, 90 = perpendicular")
+    eccentricity: float = fld(0.0, kind=float, doc="contact point from B's midship / L_B, + forward")
+    struck_speed: float = fld(0.0, kind=float, unit="m/s", doc="struck ship's initial speed")
+
+    def __post_init__(self):
+        check(self)
+
+
+@MODEL
+class Solver:
+    """Numerical settings.  ``time_step`` and ``max_duration`` default to Froude-scaled values."""
+
+    key: str = keyfield("solver")
+    time_step: float | None = fld(None, kind=float, unit="s", rule=positive(), optional=True)
+    max_duration: float | None = fld(None, kind=float, unit="s", rule=positive(), optional=True)
+    radiation: str = fld("constant", kind=str, rule=one_of("memory", "constant", "none"))
+    drag: bool = fld(True, kind=bool)
+    restoring: bool = fld(True, kind=bool)
+    sloshing: bool = fld(True, kind=bool)
+    hull_bending: bool = fld(True, kind=bool)
+    contact_update: str = fld("step", kind=str, rule=one_of("step", "stage"))
+    output_interval: int = fld(1, kind=int, rule=Rule(lambda v: v >= 1, "must be >= 1"))
+    contact_elements: int = fld(48, kind=int, rule=Rule(lambda v: 8 <= v <= 400, "must be in [8, 400]"),
+                                doc="integration elements across the bulb's width at its usable length")
+    contact_slide: float = fld(0.25, kind=float, rule=Rule(lambda v: 0 <= v <= 2, "must be in [0, 2]"),
+                               doc="sliding allowance of the crush-history grid, fraction of L_B")
+    roll_limit: float = fld(10.0, kind=float, unit="deg", rule=Rule(lambda v: 0 < v <= 45, "must be in (0, 45]"))
+
+    def __post_init__(self):
+        check(self)
+        if self.radiation == "memory":
+            raise ScenarioError(f"{self.key}.radiation", "frequency-dependent radiation ('memory') is not "
+                                "available in this version yet", self.radiation, "'constant' or 'none'")
+
+
+@MODEL
+class Scenario:
+    """A validated collision scenario.  All quantities SI, angles in degrees."""
+
+    key: str = keyfield("")
+    format: int = fld(FORMAT_VERSION, kind=int, rule=one_of(FORMAT_VERSION))
+    name: str = fld("", kind=str)
+    environment: Environment = dataclasses.field(default_factory=Environment, metadata=dict(kind="nested"))
+    striking: Ship = dataclasses.field(metadata=dict(kind="nested"))
+    struck: Ship = dataclasses.field(metadata=dict(kind="nested"))
+    collision: Collision = dataclasses.field(metadata=dict(kind="nested"))
+    solver: Solver = dataclasses.field(default_factory=Solver, metadata=dict(kind="nested"))
+
+    def __post_init__(self):
+        check(self)
+        a, b, env = self.striking, self.struck, self.environment
+        if a.bow is None:
+            raise ScenarioError("striking.bow", "missing required table", None, "a [striking.bow] table")
+        if b.side is None:
+            raise ScenarioError("struck.side", "missing required table", None, "a [struck.side] table")
+        if b.bow is not None:
+            raise ScenarioError("struck.bow", "the struck ship has no bow in this model", None, "omit it")
+        if a.side is not None:
+            raise ScenarioError("striking.side", "the striking ship's bow is rigid; only [struck.side] is used", None,
+                                "omit it")
+        if a.hull_girder is not None:
+            raise ScenarioError("striking.hull_girder", "only the struck ship's girder is modelled", None, "omit it")
+        for ship in (a, b):
+            cb = ship.mass / (env.water_density * ship.length * ship.breadth * ship.draught)
+            if not 0.3 <= cb <= 1.0:
+                raise ScenarioError(f"{ship.key}.mass", "mass and main dimensions give a non-physical block "
+                                    f"coefficient m/(ρLBT) = {cb:.3f}", ship.mass, "0.3 <= m/(ρ L B T) <= 1")
+            water = sum(t.water_mass(env.water_density) for t in ship.tanks)
+            if water >= ship.mass:
+                raise ScenarioError(f"{ship.key}.tanks", "water in the tanks weighs more than the ship",
+                                    water, f"< mass = {ship.mass:g} kg")
+        half = 0.5 * b.side.parallel_midbody
+        if abs(self.collision.eccentricity) > half:
+            raise ScenarioError("collision.eccentricity", "contact point off the struck ship's parallel side",
+                                self.collision.eccentricity,
+                                f"|eccentricity| <= struck.side.parallel_midbody/2 = {half:g}")
+        z_tip_b = a.bow.tip[1] - a.draught + b.draught      # tip height above B's keel
+        if not 0.0 < z_tip_b < b.depth:
+            raise ScenarioError("striking.bow.tip", "bulb tip misses the struck ship's side (its height above "
+                                f"B's keel is {z_tip_b:g} m)", a.bow.tip, f"tip z between {a.draught - b.draught:g} and "
+                                f"{a.draught - b.draught + b.depth:g} m above A's keel")
+        dt = self.time_step
+        period = self.contact_period
+        if dt > period / 10.0:
+            raise ScenarioError("solver.time_step", "far too coarse for the contact stiffness: fewer than 10 steps "
+                                f"per contact period 2π·sqrt(m*/k) = {period:.4g} s", dt, f"<= {period / 10:.4g} s")
+        if self.max_duration <= 20 * dt:
+            raise ScenarioError("solver.max_duration", "shorter than 20 time steps", self.max_duration,
+                                f"> {20 * dt:.4g} s")
+
+    # ----- derived settings -----
+    @property
+    def contact_stiffness(self) -> float:
+        """k = π σ_c a b / c [N/m]: force per normal penetration of the paraboloid (oracle 1)."""
+        bow = self.striking.bow
+        return math.pi * self.struck.side.crushing_strength * bow.a * bow.b / bow.c
+
+    @property
+    def contact_period(self) -> float:
+        """2π·sqrt(m*/k) with the rigid-body masses (a lower bound of the contact period) [s]."""
+        ma, mb = self.striking.mass, self.struck.mass
+        return 2 * math.pi * math.sqrt(ma * mb / (ma + mb) / self.contact_stiffness)
+
+    @property
+    def time_step(self) -> float:
+        """Explicit ``solver.time_step``, else 10 ms Froude-scaled to L_B, at most period/100 [s]."""
+        if self.solver.time_step is not None:
+            return self.solver.time_step
+        froude = FULL_SCALE_TIME_STEP * math.sqrt(self.struck.length / FULL_SCALE_LENGTH)
+        return min(froude, self.contact_period / 100.0)
+
+    @property
+    def max_duration(self) -> float:
+        """Explicit ``solver.max_duration``, else 30 s Froude-scaled to L_B [s]."""
+        if self.solver.max_duration is not None:
+            return self.solver.max_duration
+        return FULL_SCALE_MAX_DURATION * math.sqrt(self.struck.length / FULL_SCALE_LENGTH)
+
+    def to_dict(self) -> dict:
+        """Canonical plain-data form (all defaults filled in)."""
+        return to_mapping(self)
+
+    @property
+    def hash(self) -> str:
+        """sha256 of the canonical JSON form, first 16 hex digits: identifies the inputs."""
+        blob = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+    def replace(self, **overrides: Any) -> "Scenario":
+        """A new validated scenario with dotted keys overridden, e.g. ``{"collision.angle": 60}``."""
+        return scenario_from_dict(apply_overrides(self.to_dict(), overrides))
+
+
+def _ship_builder(kind: str):
+    def build(value, key):
+        nested = {"tanks": build_tanks,
+                  "bow": lambda v, k: from_mapping(Bow, v, k),
+                  "side": lambda v, k: from_mapping(Side, v, k),
+                  "hull_girder": lambda v, k: from_mapping(HullGirder, v, k)}
+        return from_mapping(Ship, value, key, nested)
+    return build
+
+
+_NESTED = {
+    "environment": lambda v, k: from_mapping(Environment, v, k),
+    "striking": _ship_builder("striking"),
+    "struck": _ship_builder("struck"),
+    "collision": lambda v, k: from_mapping(Collision, v, k),
+    "solver": lambda v, k: from_mapping(Solver, v, k),
+}
+
+
+def _strip_none(d: Any) -> Any:
+    if isinstance(d, dict):
+        return {k: _strip_none(v) for k, v in d.items() if v is not None}
+    if isinstance(d, list):
+        return [_strip_none(v) for v in d]
+    return d
+
+
+def scenario_from_dict(data: dict) -> Scenario:
+    """Validate a plain mapping (as parsed from TOML) into a :class:`Scenario`."""
+    data = _strip_none(data)
+    if "format" not in data:
+        raise ScenarioError("format", "missing required key", None, f"format = {FORMAT_VERSION}")
+    return from_mapping(Scenario, data, "", _NESTED)
+
+
+def apply_overrides(data: dict, overrides: dict[str, Any]) -> dict:
+    """Set dotted keys (``"striking.tanks.0.filling"``) in a copy of a scenario mapping."""
+    data = copy.deepcopy(data)
+    for dotted, value in overrides.items():
+        parts = dotted.split(".")
+        node = data
+        for i, part in enumerate(parts[:-1]):
+            nxt = node[int(part)] if isinstance(node, list) and part.isdigit() else (
+                node.get(part) if isinstance(node, dict) else None)
+            if nxt is None:
+                raise ScenarioError(dotted, "no such key in the scenario", value,
+                                    "a dotted path to an existing table or value")
+            node = nxt
+        last = parts[-1]
+        if isinstance(node, list):
+            if not last.isdigit() or int(last) >= len(node):
+                raise ScenarioError(dotted, "no such list element", value)
+            node[int(last)] = value
+        else:
+            node[last] = value
+    return data
+
+
+def read_toml(path: str | Path) -> dict:
+    p = Path(path)
+    try:
+        with p.open("rb") as fh:
+            return tomllib.load(fh)
+    except FileNotFoundError:
+        raise ScenarioFileError(f"{p}: no such file") from None
+    except IsADirectoryError:
+        raise ScenarioFileError(f"{p}: is a directory, expected a .toml scenario file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioFileError(f"{p}: not valid TOML: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ScenarioFileError(f"{p}: not a text file: {exc}") from None
+
+
+def load_scenario(path: str | Path, overrides: dict[str, Any] | None = None) -> Scenario:
+    """Read and validate a scenario file (FORMATS.md); ``overrides`` set dotted keys first."""
+    data = read_toml(path)
+    if overrides:
+        data = apply_overrides(data, overrides)
+    return scenario_from_dict(data)

@@ -1,0 +1,194 @@
+"""Ships and their parts: bow, side, tanks, hull girder (SI units, frozen, validated).
+
+Body frame of a ship (PHYSICS.md §1): origin at the centre of gravity, x forward, y to port,
+z up.  Positions in the scenario file are given as a user measures them (x forward of the COG,
+z above the keel) and converted here by the helper properties.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+from ..errors import ScenarioError
+from ._fields import MODEL, check, closed, fld, keyfield, nonneg, one_of, positive, Rule
+
+#: Default constant-radiation coefficients (surge, sway, heave as fractions of mass; roll, pitch,
+#: yaw as fractions of the inertia), the usual values of the decoupled literature (REFERENCE.md).
+DEFAULT_ADDED_MASS = (0.05, 0.85, 1.0, 0.2, 1.0, 0.21)
+
+
+@MODEL
+class Bow:
+    """Rigid bulb of the striking ship: an elliptical paraboloid (PHYSICS.md §4).
+
+    x = x_tip − c·[(y/a)² + ((z − z_tip)/b)²], usable to the axial depth ``length`` behind the tip.
+    ``tip`` = (x forward of the COG, z above the keel) [m].
+    """
+
+    key: str = keyfield("striking.bow")
+    shape: str = fld("paraboloid", kind=str, rule=one_of("paraboloid"))
+    a: float = fld(kind=float, unit="m", rule=positive(), doc="half-breadth parameter")
+    b: float = fld(kind=float, unit="m", rule=positive(), doc="half-height parameter")
+    c: float = fld(kind=float, unit="m", rule=positive(), doc="axial depth at which the section is a by b")
+    length: float = fld(kind=float, unit="m", rule=positive(), doc="usable axial length")
+    tip: tuple = fld(kind=tuple, length=2, unit="m", doc="tip x forward of COG, z above keel")
+
+    def __post_init__(self):
+        check(self)
+
+    @property
+    def rim_radius(self) -> float:
+        """Normalised radius sqrt(length/c) of the section at the usable length."""
+        return math.sqrt(self.length / self.c)
+
+
+@MODEL
+class Side:
+    """Struck ship's side: a foam-like rigid–plastic plane y_B = +B/2 from keel to deck."""
+
+    key: str = keyfield("struck.side")
+    crushing_strength: float = fld(kind=float, unit="Pa", rule=positive())
+    friction_coefficient: float = fld(0.3, kind=float, rule=nonneg())
+    springback: float = fld(0.0, kind=float, unit="m", rule=nonneg(), doc="elastic recovery distance")
+    parallel_midbody: float = fld(0.8, kind=float, rule=Rule(lambda v: 0 < v <= 1, "must be in (0, 1]"),
+                                  doc="length of the parallel side, centred at midship, as a fraction of L "
+                                      "(estimate: 0.8 for inland tankers and barge-like hulls)")
+
+    def __post_init__(self):
+        check(self)
+
+
+@MODEL
+class Tank:
+    """Rectangular tank, partially filled with water (used by the sloshing model, issue 4)."""
+
+    key: str = keyfield("tanks.0")
+    center: tuple = fld(kind=tuple, length=3, unit="m", doc="x forward of COG, y to port, z above keel")
+    size: tuple = fld(kind=tuple, length=3, unit="m", rule=positive(), doc="inner length, breadth, height")
+    filling: float = fld(kind=float, rule=closed(0.0, 1.0), doc="water height / tank height")
+    damping_ratio: float = fld(0.05, kind=float, rule=nonneg())
+    modes: int = fld(3, kind=int, rule=Rule(lambda v: 1 <= v <= 10, "must be in [1, 10]"))
+
+    def __post_init__(self):
+        check(self)
+
+    def water_mass(self, rho: float) -> float:
+        l, b, h = self.size
+        return rho * l * b * h * self.filling
+
+
+@MODEL
+class HullGirder:
+    """First horizontal bending mode of the struck ship's hull girder (issue 4)."""
+
+    key: str = keyfield("struck.hull_girder")
+    flexural_rigidity: float = fld(kind=float, unit="N m2", rule=positive())
+    damping_ratio: float = fld(0.02, kind=float, rule=nonneg())
+
+    def __post_init__(self):
+        check(self)
+
+
+def _opt_pos(doc: str, unit: str = ""):
+    return fld(None, kind=float, unit=unit, rule=positive(), optional=True, doc=doc)
+
+
+@MODEL
+class Ship:
+    """One ship: main dimensions, mass properties, hull-form coefficients, parts.
+
+    ``mass`` is the displacement including all liquids [kg]; ``kg`` the COG above the keel and
+    ``lcg`` the COG forward of midship [m]; ``gyradius`` the roll, pitch, yaw radii of gyration
+    about the COG [m].  Optional form coefficients are estimated when absent (``collsim.hydro``).
+    """
+
+    key: str = keyfield("striking")
+    length: float = fld(kind=float, unit="m", rule=positive(), doc="waterline length")
+    breadth: float = fld(kind=float, unit="m", rule=positive())
+    depth: float = fld(kind=float, unit="m", rule=positive())
+    draught: float = fld(kind=float, unit="m", rule=positive())
+    mass: float = fld(kind=float, unit="kg", rule=positive())
+    kg: float = fld(kind=float, unit="m", rule=positive(), doc="COG above keel")
+    lcg: float = fld(0.0, kind=float, unit="m", doc="COG forward of midship")
+    gyradius: tuple = fld(kind=tuple, length=3, unit="m", rule=positive())
+    block_coefficient: float | None = fld(None, kind=float, rule=Rule(lambda v: 0.3 <= v <= 1.0, "must be in [0.3, 1]"),
+                                          optional=True)
+    midship_coefficient: float | None = fld(None, kind=float, rule=Rule(lambda v: 0.5 <= v <= 1.0, "must be in [0.5, 1]"),
+                                            optional=True)
+    waterplane_coefficient: float | None = fld(None, kind=float, rule=Rule(lambda v: 0.5 <= v <= 1.0, "must be in [0.5, 1]"),
+                                               optional=True)
+    wetted_surface: float | None = _opt_pos("wetted surface", "m2")
+    gm_t: float | None = _opt_pos("transverse metacentric height", "m")
+    gm_l: float | None = _opt_pos("longitudinal metacentric height", "m")
+    drag_coefficient: float | None = _opt_pos("sectional cross-flow drag coefficient")
+    added_mass: tuple = fld(DEFAULT_ADDED_MASS, kind=tuple, length=6, rule=nonneg())
+    bow: Bow | None = dataclasses.field(default=None, metadata=dict(kind="nested"))
+    side: Side | None = dataclasses.field(default=None, metadata=dict(kind="nested"))
+    hull_girder: HullGirder | None = dataclasses.field(default=None, metadata=dict(kind="nested"))
+    tanks: tuple = dataclasses.field(default=(), metadata=dict(kind="nested"))
+
+    def __post_init__(self):
+        check(self)
+        k = self.key
+        if self.draught >= self.depth:
+            raise ScenarioError(f"{k}.draught", "must be below the depth", self.draught, f"< depth = {self.depth:g} m")
+        if self.kg >= self.depth:
+            raise ScenarioError(f"{k}.kg", "COG must be below the depth (KG < D)", self.kg, f"< {self.depth:g} m")
+        if abs(self.lcg) >= 0.25 * self.length:
+            raise ScenarioError(f"{k}.lcg", "COG must lie within the middle half of the length", self.lcg,
+                                f"|lcg| < {0.25 * self.length:g} m")
+        for name, g, ref in (("roll", self.gyradius[0], self.breadth), ("pitch", self.gyradius[1], self.length),
+                             ("yaw", self.gyradius[2], self.length)):
+            if g > ref:
+                raise ScenarioError(f"{k}.gyradius", f"{name} radius of gyration larger than the ship", self.gyradius,
+                                    f"<= {ref:g} m")
+        self._check_tanks()
+        if self.bow is not None:
+            self._check_bow()
+
+    def _check_bow(self):
+        k, bow = self.key, self.bow
+        x_fp = 0.5 * self.length - self.lcg
+        if bow.tip[0] <= x_fp:
+            raise ScenarioError(f"{k}.bow.tip", "bulb tip inside the hull: its x must lie ahead of the bow "
+                                "(x_tip > L/2 − lcg, measured forward of the COG)", bow.tip, f"x > {x_fp:g} m")
+        if not 0.0 < bow.tip[1] < self.depth:
+            raise ScenarioError(f"{k}.bow.tip", "bulb tip height must lie between keel and deck", bow.tip,
+                                f"0 < z < {self.depth:g} m")
+        if bow.length >= bow.tip[0] + 0.5 * self.length + self.lcg:
+            raise ScenarioError(f"{k}.bow.length", "usable bulb length longer than the ship", bow.length)
+
+    def _check_tanks(self):
+        k = self.key
+        x_aft, x_fwd = -0.5 * self.length - self.lcg, 0.5 * self.length - self.lcg
+        boxes = []
+        for i, t in enumerate(self.tanks):
+            (x, y, z), (l, b, h) = t.center, t.size
+            tk = f"{k}.tanks.{i}"
+            if x - l / 2 < x_aft or x + l / 2 > x_fwd:
+                raise ScenarioError(f"{tk}.center", "tank outside the hull (longitudinally)", t.center,
+                                    f"x ± l/2 within [{x_aft:g}, {x_fwd:g}] m forward of COG")
+            if abs(y) + b / 2 > self.breadth / 2:
+                raise ScenarioError(f"{tk}.center", "tank outside the hull (transversely)", t.center,
+                                    f"|y| + b/2 <= {self.breadth / 2:g} m")
+            if z - h / 2 < 0 or z + h / 2 > self.depth:
+                raise ScenarioError(f"{tk}.center", "tank outside the hull (vertically)", t.center,
+                                    f"z ± h/2 within [0, {self.depth:g}] m above keel")
+            box = [(x - l / 2, x + l / 2), (y - b / 2, y + b / 2), (z - h / 2, z + h / 2)]
+            for j, other in enumerate(boxes):
+                if all(lo < o_hi - 1e-12 and o_lo < hi - 1e-12 for (lo, hi), (o_lo, o_hi) in zip(box, other)):
+                    raise ScenarioError(f"{tk}.center", f"tank overlaps {k}.tanks.{j}", t.center)
+            boxes.append(box)
+
+    # ----- derived geometry (body frame: origin at COG, z up) -----
+    def z_body(self, z_keel: float) -> float:
+        """Body-frame z of a height measured above the keel."""
+        return z_keel - self.kg
+
+
+def build_tanks(value, key: str):
+    from ._fields import from_mapping
+
+    if not isinstance(value, list):
+        raise ScenarioError(key, "must be an array of tables", value, "[[" + key + "]] entries")
+    return tuple(from_mapping(Tank, v, f"{key}.{i}") for i, v in enumerate(value))

@@ -1,0 +1,136 @@
+"""The packing boundary: the only place where model objects become arrays.
+
+``pack_ship(ship, scenario)`` → one float64 row of the ship table (layout ``SH_*``);
+``pack_case(scenario)`` → one float64 row of the case table (layout ``CP_*``);
+``pack_batch(scenarios)`` → the arrays ``simulate_batch`` takes, with each *distinct* ship packed
+once (keyed by a canonical hash of everything its row depends on) and referenced by index::
+
+    scenarios ──► ship_table[n_ships, N_SHIP]   (deduplicated)
+              ──► ship_a[n], ship_b[n]          (row indices)
+              ──► case_table[n, N_CASE]
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ScenarioError
+from .hydro import generalised_mass, hoerner_cd, hydrostatics
+from .kernels import layout as L
+from .model import Scenario, Ship
+from .model._fields import to_mapping
+
+
+def ship_key(ship: Ship, scenario: Scenario) -> str:
+    """Canonical hash of what a ship's packed row depends on (ship, environment, radiation mode)."""
+    blob = json.dumps({"ship": to_mapping(ship), "env": to_mapping(scenario.environment),
+                       "radiation": scenario.solver.radiation}, sort_keys=True)
+    return hashlib.sha256(blob.encode()).hexdigest()
+
+
+def pack_ship(ship: Ship, scenario: Scenario) -> np.ndarray:
+    """One row of the ship table.  Raises ScenarioError for an unstable ship (GM ≤ 0)."""
+    env = scenario.environment
+    hs = hydrostatics(ship, env)
+    if hs.gm_t <= 0:
+        raise ScenarioError(f"{ship.key}.kg", f"the ship is unstable: GM_T = {hs.gm_t:.4g} m <= 0 "
+                            f"(KB = {hs.kb:.4g} m, estimated from the main dimensions)", ship.kg,
+                            f"a lower KG, or an explicit {ship.key}.gm_t > 0")
+    if hs.gm_l <= 0:
+        raise ScenarioError(f"{ship.key}.kg", f"the ship is unstable in pitch: GM_L = {hs.gm_l:.4g} m <= 0",
+                            ship.kg, f"a lower KG, or an explicit {ship.key}.gm_l > 0")
+    row = np.zeros(L.N_SHIP)
+    row[L.SH_L] = ship.length
+    row[L.SH_B] = ship.breadth
+    row[L.SH_D] = ship.depth
+    row[L.SH_T] = ship.draught
+    row[L.SH_KG] = ship.kg
+    row[L.SH_LCG] = ship.lcg
+    row[L.SH_MASS] = ship.mass
+    m = generalised_mass(ship, scenario.solver.radiation)
+    row[L.SH_M:L.SH_M + 36] = m.ravel()
+    row[L.SH_MINV:L.SH_MINV + 36] = np.linalg.inv(m).ravel()
+    row[L.SH_C33] = hs.c33
+    row[L.SH_C35] = hs.c35
+    row[L.SH_C44] = hs.c44
+    row[L.SH_C55] = hs.c55
+    row[L.SH_WETTED] = hs.wetted_surface
+    row[L.SH_CD] = ship.drag_coefficient if ship.drag_coefficient is not None else hoerner_cd(ship.breadth,
+                                                                                              ship.draught)
+    row[L.SH_X_AFT] = -0.5 * ship.length - ship.lcg
+    row[L.SH_X_FWD] = 0.5 * ship.length - ship.lcg
+    if ship.bow is not None:
+        bow = ship.bow
+        row[L.SH_BOW_A], row[L.SH_BOW_B], row[L.SH_BOW_C] = bow.a, bow.b, bow.c
+        row[L.SH_BOW_LEN] = bow.length
+        row[L.SH_TIP_X] = bow.tip[0]
+        row[L.SH_TIP_Z] = ship.z_body(bow.tip[1])
+    return row
+
+
+def n_steps(scenario: Scenario) -> int:
+    return int(math.ceil(scenario.max_duration / scenario.time_step - 1e-9))
+
+
+def pack_case(scenario: Scenario) -> np.ndarray:
+    """One row of the case table."""
+    c, s, env, sol = scenario.collision, scenario.struck.side, scenario.environment, scenario.solver
+    row = np.zeros(L.N_CASE)
+    row[L.CP_SPEED] = c.speed
+    row[L.CP_ANGLE] = math.radians(c.angle)
+    row[L.CP_X_CONTACT] = c.eccentricity * scenario.struck.length - scenario.struck.lcg
+    row[L.CP_STRUCK_SPEED] = c.struck_speed
+    row[L.CP_DT] = scenario.time_step
+    row[L.CP_N_STEPS] = n_steps(scenario)
+    row[L.CP_RHO] = env.water_density
+    row[L.CP_NU] = env.kinematic_viscosity
+    row[L.CP_G] = env.gravity
+    row[L.CP_SIGMA] = s.crushing_strength
+    row[L.CP_MU] = s.friction_coefficient
+    row[L.CP_SPRINGBACK] = s.springback
+    row[L.CP_DRAG] = float(sol.drag)
+    row[L.CP_RESTORING] = float(sol.restoring)
+    row[L.CP_STAGE_CONTACT] = float(sol.contact_update == "stage")
+    row[L.CP_OUTPUT_INTERVAL] = sol.output_interval
+    row[L.CP_N_ELEMENTS] = sol.contact_elements
+    row[L.CP_SLIDE] = sol.contact_slide * scenario.struck.length
+    row[L.CP_ROLL_LIMIT] = math.radians(sol.roll_limit)
+    return row
+
+
+@dataclass(frozen=True)
+class Packed:
+    ship_table: np.ndarray
+    ship_a: np.ndarray
+    ship_b: np.ndarray
+    case_table: np.ndarray
+
+    @property
+    def n_cases(self) -> int:
+        return self.case_table.shape[0]
+
+
+def pack_batch(scenarios) -> Packed:
+    """Pack many scenarios; each distinct ship is precomputed once."""
+    rows: list[np.ndarray] = []
+    index: dict[str, int] = {}
+    ia, ib, cases = [], [], []
+
+    def ship_row(ship, scn):
+        k = ship_key(ship, scn)
+        if k not in index:
+            index[k] = len(rows)
+            rows.append(pack_ship(ship, scn))
+        return index[k]
+
+    for scn in scenarios:
+        ia.append(ship_row(scn.striking, scn))
+        ib.append(ship_row(scn.struck, scn))
+        cases.append(pack_case(scn))
+    return Packed(ship_table=np.ascontiguousarray(np.array(rows).reshape(len(rows), L.N_SHIP)),
+                  ship_a=np.array(ia, dtype=np.int64), ship_b=np.array(ib, dtype=np.int64),
+                  case_table=np.ascontiguousarray(np.array(cases).reshape(len(cases), L.N_CASE)))

@@ -1,0 +1,135 @@
+"""Single-run API: ``simulate(scenario)`` → :class:`Result` with pandas tables.
+
+    >>> import collsim
+    >>> res = collsim.simulate(collsim.load_scenario("scenarios/model_scale_oblique_60.toml"))
+    >>> res.energy[["deformation_energy", "plastic_energy"]]
+"""
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import __version__
+from .io import energy_table, penetration_table, timeseries_table, write_table_atomic
+from .kernels import layout as L
+from .model import Scenario
+from .pack import n_steps, pack_batch
+
+
+class CollsimWarning(UserWarning):
+    """A scenario runs, but something in it is outside the model's scope or suspicious."""
+
+
+def preflight(scenario: Scenario) -> list[str]:
+    """Warnings about a valid scenario that the user should know of (printed by the CLI)."""
+    out = []
+    if scenario.collision.angle < 3.2:
+        out.append(f"collision.angle = {scenario.collision.angle:g}: degrees are expected; this looks like radians")
+    period, dt = scenario.contact_period, scenario.time_step
+    if dt > period / 40:
+        out.append(f"solver.time_step = {dt:g} s gives only {period / dt:.0f} steps per contact period "
+                   f"({period:.3g} s); results may not be converged")
+    for ship in (scenario.striking, scenario.struck):
+        if ship.tanks:
+            out.append(f"{ship.key}.tanks: sloshing is not modelled in this version; the liquid moves as a rigid "
+                       "mass with the ship (it is part of the ship's mass)")
+    if scenario.struck.hull_girder is not None:
+        out.append("struck.hull_girder: hull-girder bending is not modelled in this version; the struck ship is rigid")
+    return out
+
+
+@dataclass
+class Result:
+    """Outcome of one case: status, energy and penetration rows, time series."""
+
+    scenario: Scenario
+    status: str
+    energy: pd.DataFrame
+    penetration: pd.DataFrame
+    timeseries: pd.DataFrame
+    meta: dict = field(default_factory=dict)
+    _tables: dict = field(default_factory=dict, repr=False)
+
+    def write(self, out_dir: str | Path) -> list[Path]:
+        """Write energy.parquet, penetration.parquet, timeseries.parquet (each atomically)."""
+        out_dir = Path(out_dir)
+        return [write_table_atomic(self._tables[name], out_dir / f"{name}.parquet")
+                for name in ("energy", "penetration", "timeseries")]
+
+    def summary(self) -> str:
+        """A readable multi-line summary of the case."""
+        e = self.energy.iloc[0]
+        p = self.penetration.iloc[0]
+        s = self.scenario
+        avail = e.available_energy
+        pct = (lambda v: f"{100 * v / avail:5.1f} %") if avail > 0 else (lambda v: "")
+        lines = [
+            f"collsim {__version__} — {s.name or 'scenario'}  [{s.hash}]",
+            f"  angle {s.collision.angle:g}°, eccentricity {s.collision.eccentricity:g} L_B, "
+            f"speed {s.collision.speed:g} m/s, radiation {s.solver.radiation}, "
+            f"time step {s.time_step:.4g} s",
+            f"status            {self.status}",
+            "energy [J]",
+            f"  available         {avail:12.5g}",
+            f"  deformation       {e.deformation_energy:12.5g}  {pct(e.deformation_energy)}   (total, max over time)",
+            f"    plastic         {e.plastic_energy:12.5g}  {pct(e.plastic_energy)}",
+            f"    elastic         {e.elastic_energy:12.5g}  {pct(e.elastic_energy)}",
+            f"    of which friction {e.friction_work:10.5g}  {pct(e.friction_work)}",
+            f"  kinetic, striking {e.kinetic_energy_striking:12.5g}  {pct(e.kinetic_energy_striking)}",
+            f"  kinetic, struck   {e.kinetic_energy_struck:12.5g}  {pct(e.kinetic_energy_struck)}",
+            f"  drag              {e.drag_work_striking + e.drag_work_struck:12.5g}  "
+            f"{pct(e.drag_work_striking + e.drag_work_struck)}",
+            f"  restoring         {e.restoring_energy:12.5g}  {pct(e.restoring_energy)}",
+            f"  balance residual  {e.energy_balance_error:12.3e}  (max over run {e.max_energy_balance_error:.3e})",
+            "damage",
+            f"  max penetration   {p.max_penetration:12.5g} m",
+            f"  damage box        x {p.damage_x_min:.4g} … {p.damage_x_max:.4g} m from midship "
+            f"(length {p.damage_length:.4g} m), z {p.damage_z_min:.4g} … {p.damage_z_max:.4g} m above keel",
+            f"  tip at end        x {p.tip_x_end:.4g} m, depth {p.tip_y_end:.4g} m",
+            f"  peak forces       normal {p.max_normal_force:.5g} N, tangential {p.max_tangential_force:.5g} N",
+            f"  contact duration  {p.contact_duration:.4g} s   (run ended at {p.end_time:.4g} s)",
+            f"  sliding distance  {p.sliding_distance:.4g} m",
+            f"  DP5 max error     {e.max_error_estimate:.3g}  (scaled; <= 1 means RK45 defaults would accept)",
+        ]
+        return "\n".join(lines)
+
+
+def _meta(scenario: Scenario) -> dict:
+    return {"collsim_version": __version__, "scenario_hash": scenario.hash, "scenario_name": scenario.name,
+            "scenario": scenario.to_dict(), "time_step": scenario.time_step, "max_duration": scenario.max_duration,
+            "seed": None}
+
+
+def simulate(scenario: Scenario, *, timeseries: bool = True, case_id: int = 0) -> Result:
+    """Run one scenario with the compiled kernel; returns its result tables as DataFrames."""
+    from .kernels.case import simulate_case
+
+    for msg in preflight(scenario):
+        warnings.warn(msg, CollsimWarning, stacklevel=2)
+    packed = pack_batch([scenario])
+    out = np.zeros(L.N_OUT)
+    path = np.zeros((L.PATH_N, 2))
+    interval = scenario.solver.output_interval
+    n_rows = (n_steps(scenario) // interval + 2) if timeseries else 0
+    ts = np.zeros((n_rows, L.N_TS))
+    sa = packed.ship_table[packed.ship_a[0]]
+    sb = packed.ship_table[packed.ship_b[0]]
+    code = simulate_case(sa, sb, packed.case_table[0], out, path, ts)
+    ts = ts[: int(out[L.OUT_TS_ROWS])]
+    meta = _meta(scenario)
+    status = np.array([code])
+    tables = {
+        "energy": energy_table([case_id], status, out[None, :], meta),
+        "penetration": penetration_table([case_id], status, out[None, :], path[None], meta),
+        "timeseries": timeseries_table(case_id, ts, meta),
+    }
+    frames = {k: v.to_pandas() for k, v in tables.items()}
+    return Result(scenario=scenario, status=L.STATUS_NAMES[code], energy=frames["energy"],
+                  penetration=frames["penetration"], timeseries=frames["timeseries"], meta=meta, _tables=tables)
+
+

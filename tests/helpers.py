@@ -1,0 +1,83 @@
+"""Shared test helpers: scenario builders and a contact-only harness around the kernels."""
+from __future__ import annotations
+
+import copy
+import math
+from pathlib import Path
+
+import numpy as np
+
+from collsim.kernels import layout as L
+from collsim.kernels.case import grid_geometry, initial_state
+from collsim.kernels.contact import VIRGIN, contact_eval
+from collsim.model import scenario_from_dict
+from collsim.model.scenario import read_toml
+from collsim.pack import pack_batch
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENARIOS = ROOT / "scenarios"
+BASE = SCENARIOS / "model_scale_oblique_60.toml"
+
+
+def base_dict() -> dict:
+    return copy.deepcopy(read_toml(BASE))
+
+
+def scenario(**overrides):
+    """The model-scale base scenario with dotted-key overrides (None deletes a key)."""
+    d = base_dict()
+    for dotted, value in overrides.items():
+        node = d
+        parts = dotted.split(".")
+        for p in parts[:-1]:
+            node = node.setdefault(p, {})
+        if value is None:
+            node.pop(parts[-1], None)
+        else:
+            node[parts[-1]] = value
+    return scenario_from_dict(d)
+
+
+class ContactHarness:
+    """Evaluate the contact kernel at prescribed poses of the striking ship (B fixed at its start)."""
+
+    def __init__(self, scn):
+        p = pack_batch([scn])
+        self.sa = p.ship_table[p.ship_a[0]].copy()
+        self.sb = p.ship_table[p.ship_b[0]].copy()
+        self.cp = p.case_table[0].copy()
+        self.y0 = np.zeros(L.N_STATE)
+        initial_state(self.sa, self.sb, self.cp, self.y0)
+        self.gg = np.zeros(L.N_GRID)
+        nu, nw = grid_geometry(self.sa, self.sb, self.cp, self.gg)
+        self.grid = np.full((nu, nw), VIRGIN)
+        self.held = np.zeros(L.N_HELD)
+        self.diag = np.zeros(L.N_DIAG)
+        self.Rs = np.zeros((3, 3, 3))
+        self.vec = np.zeros(32)
+        self.beta = self.cp[L.CP_ANGLE]
+        self.axis = np.array([math.cos(self.beta), -math.sin(self.beta), 0.0])   # A's x axis, inertial = B frame
+
+    def state(self, shift=(0.0, 0.0, 0.0), vel=(0.0, 0.0, 0.0)):
+        """A displaced by ``shift`` (B frame = inertial) and moving with ``vel`` (inertial) [m, m/s]."""
+        y = self.y0.copy()
+        y[L.ST_A:L.ST_A + 3] += np.asarray(shift)
+        psi = y[L.ST_A + 5]
+        c, s = math.cos(psi), math.sin(psi)
+        vx, vy, vz = vel
+        y[L.ST_A + 6] = c * vx + s * vy           # body-frame velocity of A
+        y[L.ST_A + 7] = -s * vx + c * vy
+        y[L.ST_A + 8] = vz
+        return y
+
+    def eval(self, y, update=True, vreg=1e-12):
+        contact_eval(y, self.sa, self.sb, self.cp, self.gg, self.grid, update, vreg, self.Rs, self.vec,
+                     self.held, self.diag)
+        f_b = self.held[L.HF_CONTACT_B:L.HF_CONTACT_B + 3].copy()    # force on B, B frame
+        return f_b, self.diag.copy()
+
+    def crushed_volume(self):
+        """Σ over columns of crushed length along the column × cell area [m3]."""
+        cosa = -self.gg[L.GG_D0 + 1]       # N·d0 with N = (0, -1, 0)
+        d = np.where(self.grid > 0, self.grid, 0.0)
+        return float(d.sum() / cosa * self.gg[L.GG_DU] * self.gg[L.GG_DW])
