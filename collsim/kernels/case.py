@@ -46,9 +46,29 @@ from .rigid_body import kinetic_energy, ship_rhs, ship_rotation, wrench_power
 
 
 @jit
+def first_contact_point(sa, beta):
+    """Point of the bulb (A frame x, y at the tip's height) that touches a side plane at angle β first.
+
+    At β = 90° it is the tip.  At other angles the paraboloid's flank reaches the plane before the tip
+    does: the deepest point along the side's inward normal n = (sin β, −cos β, 0) (A frame) lies at
+    the normalised radius r_m = a|cos β|/(2c sin β) (clamped to the usable rim).
+    """
+    a, c = sa[SH_BOW_A], sa[SH_BOW_C]
+    rrim = math.sqrt(sa[SH_BOW_LEN] / c)
+    cb, sbt = math.cos(beta), math.sin(beta)
+    rm = min(a * abs(cb) / (2.0 * c * sbt), rrim)
+    qx = sa[SH_TIP_X] - c * rm * rm
+    qy = -a * rm if cb > 0.0 else a * rm
+    return qx, qy
+
+
+@jit
 def initial_state(sa, sb, cp, y):
-    """B at the origin heading along x0; A heading ψ_A = −β with its bulb tip on B's port side at
-    x_B = x_contact, at the tip's height; both at even keel in their equilibrium (PHYSICS.md §1)."""
+    """B at the origin heading along x0; A heading ψ_A = −β, placed so that its bulb touches B's port
+    side (zero overlap) at x_B = x_contact and at the tip's height; both at even keel in their
+    equilibrium (PHYSICS.md §1).  At β = 90° the touching point is the bulb tip; at oblique angles it
+    is the flank point that reaches the side first (:func:`first_contact_point`), so that the contact
+    starts from zero force at every angle."""
     for i in range(y.shape[0]):
         y[i] = 0.0
     beta = cp[CP_ANGLE]
@@ -60,10 +80,11 @@ def initial_state(sa, sb, cp, y):
     zc = tip_z_inertial - z_eq_b
     psi = -beta
     cps, sps = math.cos(psi), math.sin(psi)
+    qx, qy = first_contact_point(sa, beta)
     y[ST_B + 2] = z_eq_b
     y[ST_B + S_NU] = cp[CP_STRUCK_SPEED]
-    y[ST_A] = xc - cps * sa[SH_TIP_X]
-    y[ST_A + 1] = yc - sps * sa[SH_TIP_X]
+    y[ST_A] = xc - (cps * qx - sps * qy)
+    y[ST_A + 1] = yc - (sps * qx + cps * qy)
     y[ST_A + 2] = zc + z_eq_b - sa[SH_TIP_Z]
     y[ST_A + 5] = psi
     y[ST_A + S_NU] = cp[CP_SPEED]

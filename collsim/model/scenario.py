@@ -142,9 +142,13 @@ class Scenario:
 
     @property
     def contact_period(self) -> float:
-        """2π·sqrt(m*/k) with the rigid-body masses (a lower bound of the contact period) [s]."""
+        """2π·sqrt(m*/k_β) with the rigid-body masses (a lower bound of the contact period) [s].
+
+        k_β = k / sin²β is the normal stiffness of the paraboloid pressed obliquely into the side
+        (dA_cut/dδ of the tilted cut, PHYSICS.md §4 oracle 2)."""
         ma, mb = self.striking.mass, self.struck.mass
-        return 2 * math.pi * math.sqrt(ma * mb / (ma + mb) / self.contact_stiffness)
+        k_beta = self.contact_stiffness / math.sin(math.radians(self.collision.angle)) ** 2
+        return 2 * math.pi * math.sqrt(ma * mb / (ma + mb) / k_beta)
 
     @property
     def time_step(self) -> float:
