@@ -19,16 +19,14 @@ def harness(beta=90.0, mu=0.0, springback=0.0, n_el=None):
 
 
 def cut_area(bow, beta, s_axial):
-    """Area of the side plane's cut through the paraboloid after an axial advance s (closed form).
+    """Area of the side plane's cut through the paraboloid after an axial advance s from first contact.
 
-    The cut projects on the bulb's cross-section plane as the disc −n_x c r² + ρ r + D0 > 0 in
-    normalised coordinates (r² = (ρ² + 4 n_x c D0)/(4 n_x² c²)); the plane's own area is that
-    projection divided by n_x."""
-    nx, ny = math.sin(math.radians(beta)), math.cos(math.radians(beta))
-    d0 = s_axial * nx
-    rho = abs(ny) * bow.a
-    r2 = (rho ** 2 + 4 * nx * bow.c * d0) / (4 * nx ** 2 * bow.c ** 2)
-    return math.pi * bow.a * bow.b * r2 / nx
+    Depth of the bulb section of normalised radius r: D(r) = D0 − n_x c r² + ρ r (ρ = a|n_y|), so
+    the cut projects on the bulb's cross-section plane as a disc of r² = (ρ² + 4 n_x c D0)/(4 n_x² c²);
+    at first contact D0 = −ρ²/(4 n_x c), after an axial advance s D0 grows by n_x s, so r² = s/c,
+    and the plane's own area is the projection divided by n_x = sin β."""
+    nx = math.sin(math.radians(beta))
+    return math.pi * bow.a * bow.b * s_axial / (bow.c * nx)
 
 
 def indent(h, s_axial, n=1, speed=0.5):
