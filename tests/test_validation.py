@@ -1,0 +1,110 @@
+"""Every bad-input class is refused by the CLI: key named, exit code 2, no traceback, nothing written."""
+import re
+
+import pytest
+from click.testing import CliRunner
+
+from collsim.cli import main
+from helpers import BASE
+
+TEXT = BASE.read_text()
+
+
+def sub(pattern, repl, count=1):
+    def f(text):
+        new, n = re.subn(pattern, repl, text, count=count, flags=re.M)
+        assert n, pattern
+        return new
+    return f
+
+
+def add(section, line):
+    return sub(rf"^\[{re.escape(section)}\]$", f"[{section}]\n{line}")
+
+
+TANK = "\n[[striking.tanks]]\ncenter = {c}\nsize = {s}\nfilling = {f}\n"
+
+CASES = [
+    ("unknown key", add("striking", "lenght = 2.0"), "striking.lenght", "unknown key"),
+    ("unknown table", lambda t: t + "\n[solverr]\ntime_step = 0.001\n", "solverr", "unknown key"),
+    ("wrong type", sub(r"^mass = 25.72", 'mass = "heavy"'), "striking.mass", "wrong type"),
+    ("bool for number", sub(r"^speed = 0.60", "speed = true"), "collision.speed", "wrong type"),
+    ("nan", sub(r"^speed = 0.60", "speed = nan"), "collision.speed", "finite"),
+    ("inf", sub(r"^draught = 0.06", "draught = inf"), "striking.draught", "finite"),
+    ("negative mass", sub(r"^mass = 29.79", "mass = -29.79"), "struck.mass", "> 0"),
+    ("zero breadth", sub(r"^breadth = 0.271", "breadth = 0.0"), "struck.breadth", "> 0"),
+    ("negative bulb", sub(r"^a = 0.05", "a = -0.05"), "striking.bow.a", "> 0"),
+    ("KG above depth", sub(r"^kg = 0.07", "kg = 0.15"), "striking.kg", "below the depth"),
+    ("draught above depth", sub(r"^draught = 0.06", "draught = 0.13"), "striking.draught", "below the depth"),
+    ("angle zero", sub(r"^angle = 60.0", "angle = 0.0"), "collision.angle", "(0, 180)"),
+    ("angle 180", sub(r"^angle = 60.0", "angle = 180.0"), "collision.angle", "(0, 180)"),
+    ("angle beyond", sub(r"^angle = 60.0", "angle = 250.0"), "collision.angle", "(0, 180)"),
+    ("off parallel side", sub(r"^eccentricity = 0.18", "eccentricity = 0.45"), "collision.eccentricity",
+     "parallel side"),
+    ("negative friction", sub(r"^friction_coefficient = 0.3", "friction_coefficient = -0.1"),
+     "struck.side.friction_coefficient", ">= 0"),
+    ("zero crushing strength", sub(r"^crushing_strength = 0.121e6", "crushing_strength = 0.0"),
+     "struck.side.crushing_strength", "> 0"),
+    ("zero time step", add("solver", "time_step = 0.0"), "solver.time_step", "> 0"),
+    ("negative time step", add("solver", "time_step = -1e-3"), "solver.time_step", "> 0"),
+    ("coarse time step", add("solver", "time_step = 0.05"), "solver.time_step", "too coarse"),
+    ("tip inside hull", sub(r"^tip = \[1.20, 0.05\]", "tip = [1.00, 0.05]"), "striking.bow.tip", "inside the hull"),
+    ("tip above deck", sub(r"^tip = \[1.20, 0.05\]", "tip = [1.20, 0.13]"), "striking.bow.tip", "keel and deck"),
+    ("tank outside hull", lambda t: t + TANK.format(c="[0.5, 0.1, 0.06]", s="[0.4, 0.1, 0.05]", f=0.4),
+     "striking.tanks.0", "outside the hull"),
+    ("tank overfilled", lambda t: t + TANK.format(c="[0.5, 0.0, 0.06]", s="[0.4, 0.1, 0.05]", f=1.2),
+     "striking.tanks.0.filling", "[0, 1]"),
+    ("tanks overlap", lambda t: t + TANK.format(c="[0.5, 0.0, 0.06]", s="[0.4, 0.1, 0.05]", f=0.4)
+     + TANK.format(c="[0.6, 0.0, 0.06]", s="[0.4, 0.1, 0.05]", f=0.4), "striking.tanks.1", "overlaps"),
+    ("missing table", sub(r"^\[struck.side\]$", "[struck.sid]"), "struck.sid", "unknown key"),
+    ("missing required", sub(r"^crushing_strength = 0.121e6\n", ""), "struck.side.crushing_strength", "missing"),
+    ("missing format", sub(r"^format = 1\n", ""), "format", "missing"),
+    ("wrong format", sub(r"^format = 1", "format = 2"), "format", "one of 1"),
+    ("bad radiation", sub(r'^radiation = "constant"', 'radiation = "magic"'), "solver.radiation", "one of"),
+    ("memory not yet", sub(r'^radiation = "constant"', 'radiation = "memory"'), "solver.radiation",
+     "not available"),
+    ("non-physical block coefficient", sub(r"^mass = 25.72", "mass = 60.0"), "striking.mass", "block coefficient"),
+    ("unstable ship", sub(r"^kg = 0.07", "kg = 0.115"), "striking.kg", "unstable"),
+    ("gyradius list", sub(r"^gyradius = \[0.089, 0.57, 0.57\]", "gyradius = [0.089, 0.57]"), "striking.gyradius",
+     "3 numbers"),
+    ("not TOML", lambda t: t + "\nthis is = = not toml\n", "not valid TOML", "TOML"),
+]
+
+
+@pytest.mark.parametrize("name, transform, key, rule", CASES, ids=[c[0] for c in CASES])
+def test_bad_scenario_is_refused_with_key_and_nothing_is_written(tmp_path, name, transform, key, rule):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(transform(TEXT))
+    out = tmp_path / "out"
+    res = CliRunner().invoke(main, ["run", str(bad), "--out", str(out)])
+    assert res.exit_code == 2, res.output
+    assert key in res.output and rule in res.output, res.output
+    assert "Traceback" not in res.output
+    assert len(res.output.strip().splitlines()) == 1            # one line
+    assert not out.exists()
+
+
+def test_debug_shows_the_traceback(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(TEXT.replace("angle = 60.0", "angle = 0.0"))
+    res = CliRunner().invoke(main, ["--debug", "run", str(bad), "--out", str(tmp_path / "o")])
+    assert res.exit_code == 2
+    assert "Traceback" in res.output and "collision.angle" in res.output
+
+
+def test_missing_file_and_directory(tmp_path):
+    for target in (tmp_path / "nope.toml", tmp_path):
+        res = CliRunner().invoke(main, ["validate", str(target)])
+        assert res.exit_code == 2 and "Traceback" not in res.output
+
+
+def test_message_names_rule_value_and_allowed():
+    bad = TEXT.replace("friction_coefficient = 0.3", "friction_coefficient = -0.1")
+    from collsim.errors import ScenarioError
+    from collsim.model import scenario_from_dict
+    import tomllib
+
+    with pytest.raises(ScenarioError) as exc:
+        scenario_from_dict(tomllib.loads(bad))
+    msg = str(exc.value)
+    assert msg.startswith("struck.side.friction_coefficient: must be >= 0 (got -0.1); allowed:")
