@@ -2,6 +2,8 @@
 
     collsim run SCENARIO --out DIR      simulate one scenario, write Parquet tables, print a summary
     collsim validate SCENARIO           check a scenario file and print its derived settings
+    collsim sweep SWEEP --out DIR       run a sweep into Parquet datasets and summarize it
+    collsim summarize DIR               status counts and output quantiles of a sweep folder
 """
 from __future__ import annotations
 
@@ -93,6 +95,51 @@ def validate(scenario: str) -> None:
                f"contact period {scn.contact_period:.4g} s, contact stiffness {scn.contact_stiffness:.4g} N/m")
     for msg in preflight(scn):
         click.echo(f"warning: {msg}", err=True)
+
+
+@main.command()
+@click.argument("sweep_file", metavar="SWEEP", type=click.Path(dir_okay=False))
+@click.option("--out", "out_dir", type=click.Path(file_okay=False), required=True,
+              help="Folder for the datasets cases/, energy/, penetration/ and manifest.json.")
+@click.option("--executor", type=click.Choice(["local", "dask"]), default="local", show_default=True,
+              help="local: in-process on all cores; dask: one task per chunk on a Dask cluster.")
+@click.option("--workers", type=click.IntRange(min=1), help="dask: start a local cluster of N worker processes.")
+@click.option("--scheduler", help="dask: address of an existing scheduler (e.g. tcp://host:8786).")
+@click.option("--resume", is_flag=True, help="Finish an interrupted sweep in --out (same sweep file).")
+@click.option("--chunk-size", type=click.IntRange(min=1), help="Cases per part file (overrides the sweep file).")
+@click.option("--threads", type=click.IntRange(min=1), help="local: kernel threads (default: all cores).")
+@click.option("--quiet", is_flag=True, help="No progress bar and no summary.")
+@_guard
+def sweep(sweep_file, out_dir, executor, workers, scheduler, resume, chunk_size, threads, quiet):
+    """Run a parametric or Monte Carlo SWEEP into Parquet datasets in --out, then summarize it."""
+    from .design import load_sweep
+    from .runner import run_sweep, summarize
+    from .single import CollsimWarning
+
+    if executor == "local" and (workers or scheduler):
+        raise click.UsageError("--workers and --scheduler go with --executor dask")
+    if workers and scheduler:
+        raise click.UsageError("give --workers (start a local cluster) or --scheduler (connect), not both")
+    sw = load_sweep(sweep_file, chunk_size)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", CollsimWarning)
+        report = run_sweep(sw, out_dir, executor=executor, workers=workers, scheduler=scheduler, resume=resume,
+                           threads=threads, progress=False if quiet else None)
+    for w in caught:
+        click.echo(f"warning: {w.message}", err=True)
+    if not quiet:
+        click.echo(report.text())
+        click.echo(summarize(out_dir))
+
+
+@main.command()
+@click.argument("out_dir", metavar="DIR", type=click.Path(file_okay=False))
+@_guard
+def summarize(out_dir):
+    """Print status counts and the distribution of the main outputs of a sweep folder DIR."""
+    from .runner import summarize as _summarize
+
+    click.echo(_summarize(out_dir))
 
 
 if __name__ == "__main__":  # pragma: no cover

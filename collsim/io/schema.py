@@ -141,3 +141,18 @@ def timeseries_table(case_id: int, ts: np.ndarray, meta) -> pa.Table:
     cols = [pa.array(np.full(ts.shape[0], case_id, dtype=np.int64))]
     cols += [pa.array(np.ascontiguousarray(ts[:, slot])) for _, slot, _, _ in TIMESERIES_COLUMNS]
     return pa.Table.from_arrays(cols, schema=timeseries_schema().with_metadata(provenance(meta)))
+
+
+def cases_table(cases, status, meta, units: dict | None = None) -> pa.Table:
+    """One row per case: case_id, status, every swept key (dotted, float64), scenario_hash."""
+    fields = list(COMMON_FIELDS)
+    cols = [pa.array(cases.case_id.to_numpy(dtype=np.int64)), pa.array(status_names(status), pa.string())]
+    for name in cases.columns:
+        if name in ("case_id", "scenario_hash"):
+            continue
+        fields.append(_field(name, (units or {}).get(name, ""), f"swept scenario key {name}"))
+        cols.append(pa.array(cases[name].to_numpy(dtype=float)))
+    fields.append(pa.field("scenario_hash", pa.string(),
+                           metadata={"unit": "1", "description": "hash of the case's full scenario"}))
+    cols.append(pa.array(list(cases.scenario_hash), pa.string()))
+    return pa.Table.from_arrays(cols, schema=pa.schema(fields).with_metadata(provenance(meta)))

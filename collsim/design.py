@@ -1,0 +1,396 @@
+"""Sweep designs: a base scenario plus parameters → a validated table of cases (FORMATS.md).
+
+Methods
+-------
+- ``grid``: cartesian product of axes (``values = [...]`` or ``start``/``stop``/``num``), the first
+  parameter varying slowest (row-major, as ``itertools.product``);
+- ``monte_carlo``: ``samples`` independent draws, ``numpy.random.default_rng(seed)``;
+- ``lhs``: a Latin hypercube of ``samples`` points, ``scipy.stats.qmc.LatinHypercube(seed=seed)``.
+
+Random designs draw one uniform number per parameter and case (columns in the order the parameters
+are written) and map it through the distribution's inverse CDF, so the same seed gives the same
+cases whatever the chunking, executor or thread count.
+
+Distributions (all via the inverse CDF)::
+
+    uniform    low, high
+    normal     mean, std [, low, high]    (truncated to [low, high] when given)
+    lognormal  mu, sigma [, low, high]    (ln X ~ N(mu, sigma²))
+    beta       a, b, low, high            (scaled to [low, high])
+    trapezoid  low, high, flat_fraction   (flat from low to low + f·(high − low), then linear to 0)
+    discrete   values [, weights]
+"""
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import itertools
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from scipy import stats
+from scipy.stats import qmc
+
+from .errors import ScenarioError
+from .model import Scenario, scenario_from_dict
+from .model._fields import to_mapping
+from .model.scenario import FORMAT_VERSION, Scenario as _Scenario, apply_overrides, read_toml
+from .model.ship import Ship, Tank
+
+METHODS = ("grid", "monte_carlo", "lhs")
+DISTRIBUTIONS = {
+    "uniform": ({"low", "high"}, set()),
+    "normal": ({"mean", "std"}, {"low", "high"}),
+    "lognormal": ({"mu", "sigma"}, {"low", "high"}),
+    "beta": ({"a", "b", "low", "high"}, set()),
+    "trapezoid": ({"low", "high", "flat_fraction"}, set()),
+    "discrete": ({"values"}, {"weights"}),
+}
+
+
+def _num(key, v, what="a finite number"):
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise ScenarioError(key, "wrong type or not finite", v, what)
+    return float(v)
+
+
+@dataclasses.dataclass(frozen=True)
+class Parameter:
+    """One swept scenario key: a grid axis (``values``) or a distribution."""
+
+    key: str                       # dotted scenario key
+    kind: str                      # "axis" or a distribution name
+    spec: dict
+    values: tuple = ()             # grid axis values
+    unit: str = ""
+
+    def ppf(self, u: np.ndarray) -> np.ndarray:
+        """Inverse CDF of the distribution at uniform numbers u ∈ (0, 1)."""
+        s = self.spec
+        k = self.kind
+        if k == "uniform":
+            return s["low"] + u * (s["high"] - s["low"])
+        if k in ("normal", "lognormal"):
+            loc, scale = (s["mean"], s["std"]) if k == "normal" else (s["mu"], s["sigma"])
+            lo = s.get("low", -math.inf)
+            hi = s.get("high", math.inf)
+            if k == "lognormal":
+                lo = math.log(lo) if lo > 0 else -math.inf
+                hi = math.log(hi) if hi < math.inf else math.inf
+            a, b = (lo - loc) / scale, (hi - loc) / scale
+            x = stats.truncnorm.ppf(u, a, b, loc=loc, scale=scale)
+            return np.exp(x) if k == "lognormal" else x
+        if k == "beta":
+            return s["low"] + stats.beta.ppf(u, s["a"], s["b"]) * (s["high"] - s["low"])
+        if k == "trapezoid":
+            return trapezoid_ppf(u, s["low"], s["high"], s["flat_fraction"])
+        if k == "discrete":
+            vals = np.asarray(s["values"], dtype=float)
+            w = np.asarray(s.get("weights", [1.0] * len(vals)), dtype=float)
+            cdf = np.cumsum(w) / w.sum()
+            idx = np.minimum(np.searchsorted(cdf, u, side="right"), len(vals) - 1)
+            return vals[idx]
+        raise AssertionError(k)
+
+
+def trapezoid_pdf(x, low, high, f):
+    """Density of the trapezoidal striking-speed model (Lützen 2001)."""
+    w = high - low
+    h = 2.0 / (w * (1.0 + f))
+    m = low + f * w
+    x = np.asarray(x, dtype=float)
+    out = np.where((x >= low) & (x <= m), h, 0.0)
+    tail = (x > m) & (x <= high)
+    return np.where(tail, h * (high - x) / ((1.0 - f) * w) if f < 1 else 0.0, out)
+
+
+def trapezoid_ppf(u, low, high, f):
+    """Inverse CDF of the trapezoid: flat on [low, m], m = low + f·(high − low), linear to 0 at high."""
+    u = np.asarray(u, dtype=float)
+    w = high - low
+    h = 2.0 / (w * (1.0 + f))
+    fm = h * f * w                                   # F(m) = 2f/(1 + f)
+    lin = (1.0 - f) * w
+    x_flat = low + u / h
+    if lin <= 0:
+        return x_flat
+    r = np.clip(1.0 - 2.0 * (u - fm) / (h * lin), 0.0, None)
+    x_tail = low + f * w + lin * (1.0 - np.sqrt(r))
+    return np.where(u <= fm, x_flat, x_tail)
+
+
+def _parse_parameter(key: str, spec: Any, method: str, base: dict) -> Parameter:
+    path = f"sweep.parameters.{key}"
+    if not isinstance(spec, dict):
+        raise ScenarioError(path, "must be a table", spec, "{ values = [...] }, { start, stop, num } or "
+                            "{ distribution = ..., ... }")
+    unit = check_swept_key(key, base, path)
+    if "distribution" in spec:
+        if method == "grid":
+            raise ScenarioError(path, "a grid sweep takes axes, not distributions", spec,
+                                "{ values = [...] } or { start, stop, num }; or method = 'monte_carlo' / 'lhs'")
+        dist = spec["distribution"]
+        if dist not in DISTRIBUTIONS:
+            raise ScenarioError(f"{path}.distribution", "unknown distribution", dist,
+                                "one of " + ", ".join(DISTRIBUTIONS))
+        required, optional = DISTRIBUTIONS[dist]
+        given = set(spec) - {"distribution"}
+        if unknown := sorted(given - required - optional):
+            raise ScenarioError(f"{path}.{unknown[0]}", f"unknown parameter of the {dist} distribution", None,
+                                "one of " + ", ".join(sorted(required | optional)))
+        if missing := sorted(required - given):
+            raise ScenarioError(f"{path}.{missing[0]}", f"missing parameter of the {dist} distribution", None,
+                                "required: " + ", ".join(sorted(required)))
+        s = {}
+        for name, v in spec.items():
+            if name == "distribution":
+                continue
+            if name in ("values", "weights"):
+                if not isinstance(v, list) or not v:
+                    raise ScenarioError(f"{path}.{name}", "must be a non-empty list of numbers", v)
+                s[name] = [_num(f"{path}.{name}", x) for x in v]
+            else:
+                s[name] = _num(f"{path}.{name}", v)
+        _check_distribution(path, dist, s)
+        return Parameter(key=key, kind=dist, spec=s, unit=unit)
+    if method != "grid":
+        raise ScenarioError(path, f"a {method} sweep takes distributions", spec,
+                            "{ distribution = 'uniform', low = ..., high = ... } etc.; or method = 'grid'")
+    if "values" in spec:
+        if set(spec) != {"values"}:
+            raise ScenarioError(path, "an axis is either { values } or { start, stop, num }", spec)
+        vals = spec["values"]
+        if not isinstance(vals, list) or not vals:
+            raise ScenarioError(f"{path}.values", "must be a non-empty list of numbers", vals)
+        return Parameter(key=key, kind="axis", spec={"values": vals}, unit=unit,
+                         values=tuple(_num(f"{path}.values", x) for x in vals))
+    if set(spec) == {"start", "stop", "num"}:
+        start, stop = _num(f"{path}.start", spec["start"]), _num(f"{path}.stop", spec["stop"])
+        num = spec["num"]
+        if isinstance(num, bool) or not isinstance(num, int) or num < 1:
+            raise ScenarioError(f"{path}.num", "must be an integer >= 1", num)
+        return Parameter(key=key, kind="axis", spec=dict(spec), unit=unit,
+                         values=tuple(np.linspace(start, stop, num).tolist()))
+    raise ScenarioError(path, "not an axis or a distribution", spec,
+                        "{ values = [...] }, { start, stop, num } or { distribution = ..., ... }")
+
+
+def _check_distribution(path, dist, s):
+    def need(cond, name, rule):
+        if not cond:
+            raise ScenarioError(f"{path}.{name}", rule, s.get(name))
+
+    if dist in ("uniform", "beta", "trapezoid"):
+        need(s["high"] > s["low"], "high", "must be > low")
+    if dist == "normal":
+        need(s["std"] > 0, "std", "must be > 0")
+    if dist == "lognormal":
+        need(s["sigma"] > 0, "sigma", "must be > 0")
+    if dist in ("normal", "lognormal") and "low" in s and "high" in s:
+        need(s["high"] > s["low"], "high", "must be > low")
+    if dist == "beta":
+        need(s["a"] > 0, "a", "must be > 0")
+        need(s["b"] > 0, "b", "must be > 0")
+    if dist == "trapezoid":
+        need(0.0 <= s["flat_fraction"] <= 1.0, "flat_fraction", "must be in [0, 1]")
+    if dist == "discrete" and "weights" in s:
+        need(len(s["weights"]) == len(s["values"]), "weights", "must have as many entries as values")
+        need(all(w >= 0 for w in s["weights"]) and sum(s["weights"]) > 0, "weights",
+             "must be >= 0 with a positive sum")
+
+
+def check_swept_key(dotted: str, base: dict, path: str) -> str:
+    """A swept key must name a numeric field of the scenario model (tanks by index in the base);
+    returns the field's unit."""
+    parts = dotted.split(".")
+    cls: Any = _Scenario
+    node: Any = base
+    i = 0
+    while i < len(parts):
+        part = parts[i]
+        fields = {f.name: f for f in dataclasses.fields(cls) if f.metadata.get("kind") != "key"}
+        if part not in fields:
+            raise ScenarioError(path, "no such scenario key", dotted,
+                                "a dotted path to a numeric key, e.g. collision.angle, struck.side.springback")
+        f = fields[part]
+        node = node.get(part) if isinstance(node, dict) else None
+        kind = f.metadata.get("kind")
+        if kind == "nested":
+            if part == "tanks":
+                if i + 1 >= len(parts) or not parts[i + 1].isdigit():
+                    raise ScenarioError(path, "tanks are swept by index", dotted, "e.g. striking.tanks.0.filling")
+                idx = int(parts[i + 1])
+                if not isinstance(node, list) or idx >= len(node):
+                    raise ScenarioError(path, f"the base scenario has no tank {idx} there", dotted)
+                node = node[idx]
+                cls = Tank
+                i += 2
+                continue
+            cls = {"environment": _sub("Environment"), "striking": Ship, "struck": Ship,
+                   "collision": _sub("Collision"), "solver": _sub("Solver"), "bow": _sub("Bow"),
+                   "side": _sub("Side"), "hull_girder": _sub("HullGirder")}[part]
+            i += 1
+            continue
+        if i != len(parts) - 1 or kind not in (float, int):
+            raise ScenarioError(path, "only numeric scenario keys can be swept", dotted)
+        return f.metadata.get("unit", "")
+    raise ScenarioError(path, "names a table, not a numeric key", dotted)
+
+
+def _sub(name):
+    from . import model
+
+    return getattr(model, name)
+
+
+@dataclasses.dataclass(frozen=True)
+class Sweep:
+    """A validated sweep file."""
+
+    path: Path | None
+    base_path: Path | None
+    base: dict                       # the base scenario as parsed from TOML
+    method: str
+    samples: int | None
+    seed: int
+    chunk_size: int
+    parameters: tuple[Parameter, ...]
+    source: dict                     # the sweep file as parsed
+
+    @property
+    def hash(self) -> str:
+        """sha256 of the canonical sweep definition and base scenario (16 hex digits)."""
+        blob = json.dumps({"sweep": self.source, "base": self.base}, sort_keys=True, default=str)
+        return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+    @property
+    def base_scenario(self) -> Scenario:
+        return scenario_from_dict(self.base)
+
+    def design(self) -> pd.DataFrame:
+        """The swept values, one row per case (columns: the dotted keys), before validation."""
+        keys = [p.key for p in self.parameters]
+        if self.method == "grid":
+            rows = list(itertools.product(*[p.values for p in self.parameters])) if self.parameters else [()]
+            return pd.DataFrame(rows, columns=keys, dtype=float)
+        d = len(self.parameters)
+        if self.method == "monte_carlo":
+            u = np.random.default_rng(self.seed).random((self.samples, d))
+        else:
+            u = qmc.LatinHypercube(d=d, seed=np.random.default_rng(self.seed)).random(self.samples)
+        u = np.clip(u, 1e-12, 1 - 1e-12)
+        return pd.DataFrame({p.key: p.ppf(u[:, j]) for j, p in enumerate(self.parameters)}, columns=keys)
+
+
+def load_sweep(path: str | Path, chunk_size: int | None = None) -> Sweep:
+    """Read and validate a sweep file; the base scenario path is relative to the sweep file."""
+    path = Path(path)
+    data = read_toml(path)
+    return sweep_from_dict(data, path, chunk_size)
+
+
+def sweep_from_dict(data: dict, path: Path | None = None, chunk_size: int | None = None) -> Sweep:
+    allowed = {"format", "base", "sweep"}
+    if unknown := sorted(set(data) - allowed):
+        raise ScenarioError(unknown[0], "unknown key", None, "one of " + ", ".join(sorted(allowed)))
+    if data.get("format") != FORMAT_VERSION:
+        raise ScenarioError("format", "missing or unsupported", data.get("format"), f"format = {FORMAT_VERSION}")
+    base = data.get("base")
+    if isinstance(base, str):
+        base_path = (path.parent if path else Path.cwd()) / base
+        try:
+            base_dict = read_toml(base_path)
+        except Exception as exc:
+            raise ScenarioError("base", f"cannot read the base scenario: {exc}", base) from None
+    elif isinstance(base, dict):
+        base_path, base_dict = None, base
+    else:
+        raise ScenarioError("base", "missing or wrong type", base, "a scenario file path relative to the sweep file")
+    try:
+        scenario_from_dict(base_dict)
+    except ScenarioError as exc:
+        raise ScenarioError(f"base: {exc.key}", exc.rule, exc.value, exc.allowed) from None
+    sw = data.get("sweep")
+    if not isinstance(sw, dict):
+        raise ScenarioError("sweep", "missing table", None, "a [sweep] table")
+    allowed = {"method", "samples", "seed", "chunk_size", "parameters"}
+    if unknown := sorted(set(sw) - allowed):
+        raise ScenarioError(f"sweep.{unknown[0]}", "unknown key", None, "one of " + ", ".join(sorted(allowed)))
+    method = sw.get("method", "grid")
+    if method not in METHODS:
+        raise ScenarioError("sweep.method", "unknown method", method, "one of " + ", ".join(METHODS))
+
+    def pos_int(name, v, default=None):
+        if v is None:
+            return default
+        if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+            raise ScenarioError(f"sweep.{name}", "must be an integer >= 1", v)
+        return v
+
+    samples = pos_int("samples", sw.get("samples"))
+    if method != "grid" and samples is None:
+        raise ScenarioError("sweep.samples", f"required for method = '{method}'", None, "an integer >= 1")
+    if method == "grid" and samples is not None:
+        raise ScenarioError("sweep.samples", "a grid's size is the product of its axes", samples, "omit it")
+    seed = sw.get("seed", 0)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise ScenarioError("sweep.seed", "must be an integer >= 0", seed)
+    cs = pos_int("chunk_size", chunk_size if chunk_size is not None else sw.get("chunk_size"), 1024)
+    params = sw.get("parameters", {})
+    if not isinstance(params, dict) or not params:
+        raise ScenarioError("sweep.parameters", "missing or empty", params, "a [sweep.parameters] table")
+    parsed = tuple(_parse_parameter(k, v, method, base_dict) for k, v in params.items())
+    source = {"format": data["format"], "base": base if isinstance(base, str) else "<inline>", "sweep": sw}
+    return Sweep(path=path, base_path=base_path, base=base_dict, method=method, samples=samples, seed=seed,
+                 chunk_size=cs, parameters=parsed, source=source)
+
+
+@dataclasses.dataclass(frozen=True)
+class Plan:
+    """The validated cases of a sweep: a design table and one Scenario per case."""
+
+    sweep: Sweep
+    cases: pd.DataFrame              # case_id, swept keys, scenario_hash
+    scenarios: list[Scenario]
+
+
+def plan(sweep: Sweep, max_examples: int = 3) -> Plan:
+    """Build and validate every case; a failing case refuses the whole sweep with a grouped report."""
+    design = sweep.design()
+    keys = [p.key for p in sweep.parameters]
+    scenarios, hashes = [], []
+    failures: dict[tuple, list] = {}
+    for i, row in enumerate(design.itertuples(index=False)):
+        over = {k: _native(v, sweep, k) for k, v in zip(keys, row)}
+        try:
+            scn = scenario_from_dict(apply_overrides(sweep.base, over))
+        except ScenarioError as exc:
+            failures.setdefault((exc.key, exc.rule, exc.allowed), []).append((i, over))
+            continue
+        scenarios.append(scn)
+        hashes.append(scn.hash)
+    if failures:
+        n_bad = sum(len(v) for v in failures.values())
+        parts = []
+        for (key, rule, allowed), cases in failures.items():
+            ex = "; ".join(f"case {i}: " + ", ".join(f"{k} = {v:g}" for k, v in over.items())
+                           for i, over in cases[:max_examples])
+            parts.append(f"{len(cases)} × {key}: {rule}" + (f" (allowed: {allowed})" if allowed else "")
+                         + f" — e.g. {ex}")
+        raise ScenarioError("sweep.parameters", f"{n_bad} of {len(design)} cases fail validation: "
+                            + " | ".join(parts))
+    cases = design.copy()
+    cases.insert(0, "case_id", np.arange(len(design), dtype=np.int64))
+    cases["scenario_hash"] = hashes
+    return Plan(sweep=sweep, cases=cases, scenarios=scenarios)
+
+
+def _native(v, sweep, key):
+    """Swept values as the model expects them: ints for integer keys (e.g. tank modes)."""
+    if key.endswith(".modes") or key.endswith("output_interval") or key.endswith("contact_elements"):
+        return int(round(v))
+    return float(v)

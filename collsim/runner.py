@@ -1,0 +1,326 @@
+"""Sweep runner: chunking, executors (local, Dask), manifest, resume, progress.
+
+Output folder (FORMATS.md)::
+
+    DIR/manifest.json            collsim version, sweep and base-scenario hashes, seed, chunk list + states
+    DIR/cases/part-00000.parquet     case_id, status, every swept key, scenario_hash
+    DIR/energy/part-00000.parquet    the energy columns
+    DIR/penetration/part-00000.parquet
+
+Every part file is written atomically (temporary name, then ``os.replace``) and a chunk is marked
+``done`` in the manifest (itself replaced atomically) only after its three parts are in place.
+``resume`` redoes every chunk that is not marked done, overwriting any part it left under the same
+name: an interruption at any instant, SIGKILL included, loses and duplicates nothing.  Each case
+is computed independently by the same compiled kernel, so the numbers are identical for any chunk
+size, thread count or executor.
+
+Executors
+---------
+- ``local`` (default): in-process, the parallel kernel on all cores (or ``threads``);
+- ``dask``: one task per chunk on a Dask distributed cluster — an existing one (``scheduler``
+  address) or a local one of ``workers`` processes.  Workers *return* the result arrays and the
+  client writes the part files, so the output folder needs to exist only where the client runs
+  (no shared storage needed).  A worker that dies mid-chunk costs that chunk only: the scheduler
+  reruns it on another worker.
+"""
+from __future__ import annotations
+
+import json
+import os
+import sys
+import tempfile
+import time
+from collections import Counter
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pyarrow as pa
+
+from . import __version__
+from .errors import OutputError, ScenarioError
+from .io import energy_table, penetration_table, write_table_atomic
+from .io.schema import cases_table
+from .kernels import layout as L
+from .pack import Packed, pack_batch
+from .design import Plan, Sweep, plan
+
+MANIFEST = "manifest.json"
+DATASETS = ("cases", "energy", "penetration")
+
+
+@dataclass
+class SweepReport:
+    out_dir: Path
+    n_cases: int
+    n_chunks: int
+    chunks_run: int
+    status_counts: dict = field(default_factory=dict)
+    seconds: float = 0.0
+
+    def text(self) -> str:
+        counts = ", ".join(f"{k} {v}" for k, v in sorted(self.status_counts.items(), key=lambda kv: -kv[1]))
+        return (f"{self.n_cases} cases in {self.n_chunks} chunks ({self.chunks_run} run now, "
+                f"{self.seconds:.1f} s) → {self.out_dir}\nstatus: {counts}")
+
+
+class Progress:
+    """cases done, rate, ETA on a terminal (standard error); silent when not a TTY."""
+
+    def __init__(self, total: int, enabled: bool | None = None):
+        self.total, self.done, self.t0 = total, 0, time.monotonic()
+        self.enabled = sys.stderr.isatty() if enabled is None else enabled
+        self.base = 0
+
+    def start(self, already: int):
+        self.base = self.done = already
+        self.t0 = time.monotonic()
+        self._draw()
+
+    def add(self, n: int):
+        self.done += n
+        self._draw()
+
+    def _draw(self):
+        if not self.enabled:
+            return
+        dt = max(time.monotonic() - self.t0, 1e-9)
+        rate = (self.done - self.base) / dt
+        eta = (self.total - self.done) / rate if rate > 0 else float("nan")
+        width = 30
+        k = int(width * self.done / max(self.total, 1))
+        sys.stderr.write(f"\r[{'#' * k}{'.' * (width - k)}] {self.done}/{self.total} cases  "
+                         f"{rate:7.1f}/s  ETA {eta:6.1f} s ")
+        sys.stderr.flush()
+
+    def close(self):
+        if self.enabled:
+            sys.stderr.write("\n")
+
+
+def _write_json_atomic(obj, path: Path):
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    with os.fdopen(fd, "w") as fh:
+        json.dump(obj, fh, indent=1, sort_keys=True)
+    os.replace(tmp, path)
+
+
+def _chunks(n: int, size: int) -> list[dict]:
+    return [{"index": i, "start": s, "stop": min(s + size, n), "state": "pending"}
+            for i, s in enumerate(range(0, n, size))]
+
+
+def _part(out_dir: Path, ds: str, index: int) -> Path:
+    return out_dir / ds / f"part-{index:05d}.parquet"
+
+
+def _new_manifest(sweep: Sweep, pl: Plan, chunk_size: int) -> dict:
+    return {"format": 1, "collsim_version": __version__, "sweep_hash": sweep.hash,
+            "base_scenario_hash": sweep.base_scenario.hash, "sweep_file": str(sweep.path) if sweep.path else None,
+            "sweep": sweep.source, "seed": sweep.seed, "method": sweep.method, "n_cases": len(pl.cases),
+            "chunk_size": chunk_size, "parameters": [p.key for p in sweep.parameters],
+            "chunks": _chunks(len(pl.cases), chunk_size)}
+
+
+def _open_manifest(out_dir: Path, sweep: Sweep, pl: Plan, chunk_size: int, resume: bool) -> dict:
+    mpath = out_dir / MANIFEST
+    if mpath.exists():
+        if not resume:
+            raise OutputError(f"{out_dir}: holds a sweep already; pass --resume to finish it, or choose a new folder")
+        m = json.loads(mpath.read_text())
+        for key, want in (("sweep_hash", sweep.hash), ("n_cases", len(pl.cases)), ("chunk_size", chunk_size)):
+            if m.get(key) != want:
+                raise OutputError(f"{out_dir}: cannot resume: the folder's {key} is {m.get(key)!r}, this sweep's "
+                                  f"is {want!r} (same sweep file, base scenario and chunk size are needed)")
+        return m
+    if resume:
+        raise OutputError(f"{out_dir}: no sweep to resume there (no {MANIFEST})")
+    if out_dir.exists() and any(out_dir.iterdir()):
+        raise OutputError(f"{out_dir}: exists and is not empty; choose a new folder")
+    try:
+        for ds in DATASETS:
+            (out_dir / ds).mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(f"{out_dir}: cannot create the output folder: {exc.strerror or exc}") from None
+    m = _new_manifest(sweep, pl, chunk_size)
+    _write_json_atomic(m, mpath)
+    return m
+
+
+def _is_done(out_dir: Path, chunk: dict) -> bool:
+    return chunk["state"] == "done" and all(_part(out_dir, ds, chunk["index"]).exists() for ds in DATASETS)
+
+
+def run_chunk(ship_table, ship_a, ship_b, case_table, parallel: bool = True):
+    """Simulate a block of packed cases; returns (out, status, path)."""
+    from .kernels.batch import simulate_batch, simulate_batch_serial
+
+    n = case_table.shape[0]
+    out = np.zeros((n, L.N_OUT))
+    status = np.zeros(n, dtype=np.int64)
+    path = np.zeros((n, L.PATH_N, 2))
+    fn = simulate_batch if parallel else simulate_batch_serial
+    fn(ship_table, ship_a, ship_b, np.ascontiguousarray(case_table), out, status, path)
+    return out, status, path
+
+
+def _dask_chunk(ship_table, ship_a, ship_b, case_table):
+    """Dask task: one chunk with the serial kernel (the worker's threads give the parallelism)."""
+    return run_chunk(ship_table, ship_a, ship_b, case_table, parallel=False)
+
+
+def _meta(sweep: Sweep, m: dict, chunk: dict) -> dict:
+    return {"collsim_version": __version__, "sweep_hash": m["sweep_hash"],
+            "base_scenario_hash": m["base_scenario_hash"], "seed": sweep.seed, "method": sweep.method,
+            "chunk": chunk["index"]}
+
+
+def _write_chunk(out_dir, pl: Plan, sweep, m, chunk, out, status, path):
+    s, e = chunk["start"], chunk["stop"]
+    ids = pl.cases.case_id.to_numpy()[s:e]
+    meta = _meta(sweep, m, chunk)
+    units = {p.key: p.unit for p in sweep.parameters}
+    write_table_atomic(cases_table(pl.cases.iloc[s:e], status, meta, units), _part(out_dir, "cases", chunk["index"]))
+    write_table_atomic(energy_table(ids, status, out, meta), _part(out_dir, "energy", chunk["index"]))
+    write_table_atomic(penetration_table(ids, status, out, path, meta), _part(out_dir, "penetration", chunk["index"]))
+    chunk["state"] = "done"
+    _write_json_atomic(m, out_dir / MANIFEST)
+
+
+def run_sweep(sweep: Sweep, out_dir: str | Path, *, executor: str = "local", workers: int | None = None,
+              scheduler: str | None = None, resume: bool = False, chunk_size: int | None = None,
+              threads: int | None = None, progress: bool | None = None) -> SweepReport:
+    """Run (or resume) a sweep into ``out_dir``; see the module docstring."""
+    t0 = time.monotonic()
+    out_dir = Path(out_dir)
+    if executor not in ("local", "dask"):
+        raise ScenarioError("--executor", "unknown executor", executor, "'local' or 'dask'")
+    cs = chunk_size or sweep.chunk_size
+    pl = plan(sweep)                                   # every case validated before anything is written
+    packed = pack_batch(pl.scenarios)
+    _warn_once(pl)
+    m = _open_manifest(out_dir, sweep, pl, cs, resume)
+    pending = [c for c in m["chunks"] if not _is_done(out_dir, c)]
+    bar = Progress(len(pl.cases), progress)
+    bar.start(sum(c["stop"] - c["start"] for c in m["chunks"]) - sum(c["stop"] - c["start"] for c in pending))
+    try:
+        if pending:
+            if executor == "local":
+                _run_local(out_dir, pl, sweep, m, pending, packed, threads, bar)
+            else:
+                _run_dask(out_dir, pl, sweep, m, pending, packed, workers, scheduler, bar)
+    finally:
+        bar.close()
+    counts = Counter()
+    for c in m["chunks"]:
+        counts.update(pd.read_parquet(_part(out_dir, "energy", c["index"]), columns=["status"]).status)
+    return SweepReport(out_dir=out_dir, n_cases=len(pl.cases), n_chunks=len(m["chunks"]), chunks_run=len(pending),
+                       status_counts=dict(counts), seconds=time.monotonic() - t0)
+
+
+def _warn_once(pl: Plan):
+    import warnings
+
+    from .single import CollsimWarning, preflight
+
+    seen = set()
+    for scn in pl.scenarios:
+        for msg in preflight(scn):
+            key = msg.split(":")[0]
+            if key not in seen:
+                seen.add(key)
+                warnings.warn(f"{msg} (reported once for the sweep)", CollsimWarning, stacklevel=3)
+
+
+def _rows(packed: Packed, chunk):
+    s, e = chunk["start"], chunk["stop"]
+    return packed.ship_a[s:e], packed.ship_b[s:e], packed.case_table[s:e]
+
+
+def _run_local(out_dir, pl, sweep, m, pending, packed, threads, bar):
+    import numba
+
+    old = numba.get_num_threads()
+    if threads:
+        numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+    try:
+        for chunk in pending:
+            a, b, cases = _rows(packed, chunk)
+            out, status, path = run_chunk(packed.ship_table, a, b, cases)
+            _write_chunk(out_dir, pl, sweep, m, chunk, out, status, path)
+            bar.add(chunk["stop"] - chunk["start"])
+    finally:
+        numba.set_num_threads(old)
+
+
+def _run_dask(out_dir, pl, sweep, m, pending, packed, workers, scheduler, bar):
+    try:
+        from distributed import Client, LocalCluster, as_completed
+    except ImportError:
+        raise ScenarioError("--executor", "the Dask executor needs dask and distributed", "dask",
+                            "pip install 'collsim[dask]'") from None
+    # compile (or load from the on-disk cache) in the parent before fanning out
+    first = pending[0]
+    a, b, cases = _rows(packed, first)
+    run_chunk(packed.ship_table, a[:1], b[:1], cases[:1], parallel=False)
+    cluster = None
+    if scheduler:
+        client = Client(scheduler)
+    else:
+        cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+        client = Client(cluster)
+    try:
+        ship_table = client.scatter(packed.ship_table, broadcast=True)
+        futures = {}
+        for chunk in pending:
+            a, b, cases = _rows(packed, chunk)
+            fut = client.submit(_dask_chunk, ship_table, a, b, cases, pure=False, retries=3,
+                                key=f"collsim-{m['sweep_hash']}-{chunk['index']}-{time.time_ns()}")
+            futures[fut] = chunk
+        for fut in as_completed(futures):
+            chunk = futures[fut]
+            out, status, path = fut.result()
+            _write_chunk(out_dir, pl, sweep, m, chunk, out, status, path)
+            bar.add(chunk["stop"] - chunk["start"])
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def read_results(out_dir: str | Path) -> pd.DataFrame:
+    """cases ⋈ energy ⋈ penetration on case_id, sorted by case_id (one status column)."""
+    out_dir = Path(out_dir)
+    if not (out_dir / MANIFEST).exists():
+        raise OutputError(f"{out_dir}: not a collsim sweep folder (no {MANIFEST})")
+    frames = [pd.read_parquet(out_dir / ds) for ds in DATASETS]
+    df = frames[0]
+    for f in frames[1:]:
+        df = df.merge(f.drop(columns=["status"]), on="case_id", how="outer", validate="one_to_one")
+    return df.sort_values("case_id", kind="stable").reset_index(drop=True)
+
+
+QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
+
+
+def summarize(out_dir: str | Path) -> str:
+    """Status counts and the distribution of the main outputs of a sweep folder."""
+    out_dir = Path(out_dir)
+    df = read_results(out_dir)
+    m = json.loads((out_dir / MANIFEST).read_text())
+    done = sum(c["state"] == "done" for c in m["chunks"])
+    lines = [f"{out_dir}: {len(df)} of {m['n_cases']} cases ({done}/{len(m['chunks'])} chunks), "
+             f"method {m['method']}, seed {m['seed']}, sweep {m['sweep_hash']}",
+             "status: " + ", ".join(f"{k} {v}" for k, v in df.status.value_counts().items())]
+    ok = df[df.status == "ok"]
+    head = "".join(f"{f'q{int(q * 100):02d}':>11}" for q in QUANTILES)
+    lines.append(f"{'(ok cases)':28}{'mean':>11}{head}{'max':>11}")
+    for col, unit in (("deformation_energy", "J"), ("plastic_energy", "J"), ("max_penetration", "m"),
+                      ("damage_length", "m"), ("max_normal_force", "N")):
+        if len(ok):
+            v = ok[col]
+            qs = "".join(f"{x:11.4g}" for x in v.quantile(list(QUANTILES)))
+            lines.append(f"{col + ' [' + unit + ']':28}{v.mean():11.4g}{qs}{v.max():11.4g}")
+    return "\n".join(lines)
