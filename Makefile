@@ -1,5 +1,5 @@
 # collsim: the two commands of the README.
-#   make example   set up .venv and run the example scenario, print its summary
+#   make example   set up .venv, run the example grid sweep into results/example-grid, print its summary
 #   make test      set up .venv and run the test suite
 PYTHON ?= python3
 VENV   := .venv
@@ -19,7 +19,8 @@ $(STAMP): $(BIN)/python pyproject.toml
 setup: $(STAMP)
 
 example: $(STAMP)
-	$(BIN)/collsim run scenarios/model_scale_oblique_60.toml --out results/example
+	rm -rf results/example-grid
+	$(BIN)/collsim sweep scenarios/sweep_grid.toml --out results/example-grid
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

@@ -128,7 +128,7 @@ def sweep(sweep_file, out_dir, executor, workers, scheduler, resume, chunk_size,
     for w in caught:
         click.echo(f"warning: {w.message}", err=True)
     if not quiet:
-        click.echo(report.text())
+        click.echo(report.text(status=False))        # the summary below has the status counts
         click.echo(summarize(out_dir))
 
 

@@ -59,10 +59,11 @@ class SweepReport:
     status_counts: dict = field(default_factory=dict)
     seconds: float = 0.0
 
-    def text(self) -> str:
+    def text(self, status: bool = True) -> str:
         counts = ", ".join(f"{k} {v}" for k, v in sorted(self.status_counts.items(), key=lambda kv: -kv[1]))
-        return (f"{self.n_cases} cases in {self.n_chunks} chunks ({self.chunks_run} run now, "
-                f"{self.seconds:.1f} s) → {self.out_dir}\nstatus: {counts}")
+        head = (f"{self.n_cases} cases in {self.n_chunks} chunks ({self.chunks_run} run now, "
+                f"{self.seconds:.1f} s) → {self.out_dir}")
+        return head + (f"\nstatus: {counts}" if status else "")
 
 
 class Progress:

@@ -17,6 +17,9 @@ from collsim.pack import pack_batch
 ROOT = Path(__file__).resolve().parents[1]
 SCENARIOS = ROOT / "scenarios"
 BASE = SCENARIOS / "model_scale_oblique_60.toml"
+#: scenario files (everything in scenarios/ that is not a sweep file)
+SCENARIO_FILES = sorted(p for p in SCENARIOS.glob("*.toml") if not p.name.startswith("sweep_"))
+SWEEP_FILES = sorted(SCENARIOS.glob("sweep_*.toml"))
 
 
 def base_dict() -> dict:

@@ -8,9 +8,9 @@ import pytest
 
 import collsim
 from collsim.kernels import layout as L
-from helpers import SCENARIOS, scenario
+from helpers import SCENARIO_FILES, scenario
 
-SHIPPED = sorted(SCENARIOS.glob("*.toml"))
+SHIPPED = SCENARIO_FILES
 
 
 def symmetric_closed_form_scenario(**extra):

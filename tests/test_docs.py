@@ -5,7 +5,7 @@ import pytest
 
 from collsim.io import ENERGY_COLUMNS, PENETRATION_COLUMNS
 from collsim.model import Bow, Collision, Environment, HullGirder, Ship, Side, Solver, Tank
-from helpers import ROOT, SCENARIOS
+from helpers import ROOT, SCENARIO_FILES, SWEEP_FILES
 
 README = (ROOT / "README.md").read_text()
 
@@ -27,7 +27,9 @@ def test_every_output_column_is_documented():
 
 
 def test_every_shipped_scenario_is_listed_and_says_what_is_estimated():
-    for path in SCENARIOS.glob("*.toml"):
+    for path in SWEEP_FILES:
+        assert path.name in README, path.name
+    for path in SCENARIO_FILES:
         text = path.read_text()
         assert "PUBLISHED" in text and "ESTIMATED" in text, path.name
         stem = path.stem

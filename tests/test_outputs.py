@@ -15,7 +15,7 @@ from collsim.cli import main
 from collsim.kernels import layout as L
 from collsim.kernels.batch import simulate_batch
 from collsim.pack import pack_batch
-from helpers import BASE, SCENARIOS
+from helpers import BASE, SCENARIO_FILES
 
 ENERGY = ["available_energy", "deformation_energy", "plastic_energy", "elastic_energy", "friction_work",
           "kinetic_energy_striking", "kinetic_energy_struck", "radiation_damping_work_striking",
@@ -85,7 +85,7 @@ def test_no_partial_files_are_left(run_dir):
 
 
 def test_batch_kernel_equals_single_runs_bit_for_bit():
-    scns = [collsim.load_scenario(p) for p in sorted(SCENARIOS.glob("*.toml"))]
+    scns = [collsim.load_scenario(p) for p in SCENARIO_FILES]
     packed = pack_batch(scns)
     n = packed.n_cases
     out = np.zeros((n, L.N_OUT))
@@ -98,8 +98,10 @@ def test_batch_kernel_equals_single_runs_bit_for_bit():
         np.testing.assert_array_equal(out[i, L.OUT_DEFORMATION], single.energy.deformation_energy.iloc[0])
         np.testing.assert_array_equal(out[i, L.OUT_MAX_PEN], single.penetration.max_penetration.iloc[0])
         np.testing.assert_array_equal(path[i, :, 0], single.penetration.path_x.iloc[0])
-    # distinct ships are packed once: the model-scale scenarios share their two ships
-    assert packed.ship_table.shape[0] == 4
+    # distinct ships are packed once: the dry model-scale scenarios share their two ships
+    n_distinct = len({json.dumps(collsim.load_scenario(p).to_dict()[k], sort_keys=True)
+                      for p in SCENARIO_FILES for k in ("striking", "struck")})
+    assert packed.ship_table.shape[0] == n_distinct < 2 * len(scns)
 
 
 def test_python_dash_m_and_version():

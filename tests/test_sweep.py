@@ -19,7 +19,7 @@ from scipy import stats
 import collsim
 from collsim.cli import main
 from collsim.design import Parameter, load_sweep, plan, sweep_from_dict, trapezoid_pdf, trapezoid_ppf
-from helpers import SCENARIOS
+from helpers import SCENARIOS, SWEEP_FILES
 
 BASE60 = str(SCENARIOS / "model_scale_oblique_60.toml")
 
@@ -294,3 +294,10 @@ def test_summarize_cli_and_shipped_example_sweeps(tmp_path):
     assert res.exit_code == 0 and "deformation_energy" in res.output and "q50" in res.output
     res = CliRunner().invoke(main, ["summarize", str(tmp_path)])
     assert res.exit_code == 2 and "not a collsim sweep folder" in res.output
+
+
+@pytest.mark.parametrize("path", SWEEP_FILES, ids=[p.stem for p in SWEEP_FILES])
+def test_every_shipped_sweep_runs(tmp_path, path):
+    report = collsim.sweep(path, tmp_path / "out", progress=False)
+    assert report.n_cases == len(plan(load_sweep(path)).cases) > 0
+    assert report.status_counts.get("ok", 0) >= 0.9 * report.n_cases
