@@ -2,6 +2,7 @@
 
     collsim run SCENARIO --out DIR      simulate one scenario, write Parquet tables, print a summary
     collsim validate SCENARIO           check a scenario file and print its derived settings
+    collsim compare SCENARIO [...]      coupled vs decoupled energies, depths and damage lengths
     collsim sweep SWEEP --out DIR       run a sweep into Parquet datasets and summarize it
     collsim summarize DIR               status counts and output quantiles of a sweep folder
 """
@@ -64,12 +65,15 @@ def main(debug: bool) -> None:
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), required=True,
               help="Folder for energy.parquet, penetration.parquet, timeseries.parquet.")
 @click.option("--no-timeseries", is_flag=True, help="Do not record the time series (faster).")
+@click.option("--plot", is_flag=True, help="Also write PNG figures into --out.")
 @click.option("--quiet", is_flag=True, help="Print nothing but errors.")
 @_guard
-def run(scenario: str, out_dir: str, no_timeseries: bool, quiet: bool) -> None:
+def run(scenario: str, out_dir: str, no_timeseries: bool, plot: bool, quiet: bool) -> None:
     """Simulate one SCENARIO (a .toml file) and write its result tables to --out."""
     from .single import CollsimWarning, simulate
 
+    if plot and no_timeseries:
+        raise click.UsageError("--plot needs the time series; drop --no-timeseries")
     scn = _load(scenario)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", CollsimWarning)
@@ -77,6 +81,10 @@ def run(scenario: str, out_dir: str, no_timeseries: bool, quiet: bool) -> None:
     for w in caught:
         click.echo(f"warning: {w.message}", err=True)
     paths = res.write(Path(out_dir))
+    if plot:
+        from .plots import write_plots
+
+        paths += write_plots(res, out_dir)
     if not quiet:
         click.echo(res.summary())
         click.echo("wrote " + ", ".join(str(p) for p in paths))
@@ -95,6 +103,23 @@ def validate(scenario: str) -> None:
                f"contact period {scn.contact_period:.4g} s, contact stiffness {scn.contact_stiffness:.4g} N/m")
     for msg in preflight(scn):
         click.echo(f"warning: {msg}", err=True)
+
+
+@main.command()
+@click.argument("scenarios", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@_guard
+def compare(scenarios) -> None:
+    """Coupled vs decoupled (Zhang sticking/sliding, Minorsky) for one or more SCENARIOS."""
+    from .compare import compare as _compare, format_table
+
+    from .single import CollsimWarning
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", CollsimWarning)
+        rows = [_compare(_load(p)) for p in scenarios]
+    for w in caught:
+        click.echo(f"warning: {w.message}", err=True)
+    click.echo(format_table(rows))
 
 
 @main.command()

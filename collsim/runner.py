@@ -39,6 +39,7 @@ import pandas as pd
 import pyarrow as pa
 
 from . import __version__
+from .decoupled import decoupled_columns
 from .errors import OutputError, ScenarioError
 from .io import energy_table, penetration_table, write_table_atomic
 from .io.schema import cases_table
@@ -183,7 +184,8 @@ def _write_chunk(out_dir, pl: Plan, sweep, m, chunk, out, status, path):
     meta = _meta(sweep, m, chunk)
     units = {p.key: p.unit for p in sweep.parameters}
     write_table_atomic(cases_table(pl.cases.iloc[s:e], status, meta, units), _part(out_dir, "cases", chunk["index"]))
-    write_table_atomic(energy_table(ids, status, out, meta), _part(out_dir, "energy", chunk["index"]))
+    dec = decoupled_columns(pl.scenarios[s:e])
+    write_table_atomic(energy_table(ids, status, out, dec, meta), _part(out_dir, "energy", chunk["index"]))
     write_table_atomic(penetration_table(ids, status, out, path, meta), _part(out_dir, "penetration", chunk["index"]))
     chunk["state"] = "done"
     _write_json_atomic(m, out_dir / MANIFEST)

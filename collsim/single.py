@@ -18,6 +18,7 @@ from . import __version__
 from .io import energy_table, penetration_table, timeseries_table, write_table_atomic
 from .kernels import layout as L
 from .model import Scenario
+from .decoupled import decoupled_columns
 from .pack import n_steps, pack_batch
 
 
@@ -86,6 +87,7 @@ class Result:
             f"{pct(e.drag_work_striking + e.drag_work_struck)}",
             f"  restoring         {e.restoring_energy:12.5g}  {pct(e.restoring_energy)}",
             f"  balance residual  {e.energy_balance_error:12.3e}  (max over run {e.max_energy_balance_error:.3e})",
+            f"  decoupled         Zhang {e.zhang_energy:.5g}, Minorsky {e.minorsky_energy:.5g}",
             "damage",
             f"  max penetration   {p.max_penetration:12.5g} m",
             f"  damage box        x {p.damage_x_min:.4g} … {p.damage_x_max:.4g} m from midship "
@@ -124,7 +126,7 @@ def simulate(scenario: Scenario, *, timeseries: bool = True, case_id: int = 0) -
     meta = _meta(scenario)
     status = np.array([code])
     tables = {
-        "energy": energy_table([case_id], status, out[None, :], meta),
+        "energy": energy_table([case_id], status, out[None, :], decoupled_columns([scenario]), meta),
         "penetration": penetration_table([case_id], status, out[None, :], path[None], meta),
         "timeseries": timeseries_table(case_id, ts, meta),
     }

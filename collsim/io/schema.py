@@ -34,6 +34,12 @@ ENERGY_COLUMNS = [
      "maximum DP5 embedded error norm per step, scaled by 1e-6 + 1e-3|y| (<= 1: RK45 would accept)"),
 ]
 
+#: decoupled estimates beside the coupled ones (computed in closed form by collsim.decoupled)
+DECOUPLED_COLUMNS = [
+    ("zhang_energy", "J", "Zhang (1999) decoupled energy with the scenario's friction (stick or slide)"),
+    ("minorsky_energy", "J", "Minorsky (1959) energy of the normal velocity component"),
+]
+
 PENETRATION_COLUMNS = [
     ("max_penetration", L.OUT_MAX_PEN, "m", "maximum depth of the bulb below the side plane, normal to it"),
     ("damage_x_min", L.OUT_DX_MIN, "m", "aft end of the crushed region, B frame, from midship (+ forward)"),
@@ -101,7 +107,8 @@ def _field(name, unit, desc, typ=pa.float64()):
 
 
 def energy_schema() -> pa.Schema:
-    return pa.schema(COMMON_FIELDS + [_field(n, u, d) for n, _, u, d in ENERGY_COLUMNS])
+    return pa.schema(COMMON_FIELDS + [_field(n, u, d) for n, _, u, d in ENERGY_COLUMNS]
+                     + [_field(n, u, d) for n, u, d in DECOUPLED_COLUMNS])
 
 
 def penetration_schema() -> pa.Schema:
@@ -123,9 +130,11 @@ def status_names(codes: np.ndarray) -> list[str]:
     return [L.STATUS_NAMES[int(c)] for c in codes]
 
 
-def energy_table(case_id, status, out, meta) -> pa.Table:
+def energy_table(case_id, status, out, decoupled, meta) -> pa.Table:
+    """``decoupled``: the DECOUPLED_COLUMNS as arrays (collsim.decoupled.decoupled_columns)."""
     cols = [pa.array(np.asarray(case_id, dtype=np.int64)), pa.array(status_names(status), pa.string())]
     cols += [pa.array(out[:, slot]) for _, slot, _, _ in ENERGY_COLUMNS]
+    cols += [pa.array(np.asarray(decoupled[n], dtype=float)) for n, _, _ in DECOUPLED_COLUMNS]
     return pa.Table.from_arrays(cols, schema=energy_schema().with_metadata(provenance(meta)))
 
 
