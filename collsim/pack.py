@@ -8,6 +8,7 @@ once (keyed by a canonical hash of everything its row depends on) and referenced
     scenarios ──► ship_table[n_ships, N_SHIP]   (deduplicated)
               ──► ship_a[n], ship_b[n]          (row indices)
               ──► case_table[n, N_CASE]
+              ──► osc_table[n_osc, N_OSC]       (sloshing oscillators of the distinct ships)
 """
 from __future__ import annotations
 
@@ -20,20 +21,58 @@ import numpy as np
 
 from .errors import ScenarioError
 from .hydro import generalised_mass, hoerner_cd, hydrostatics
+from .hydro.beam import natural_frequency
+from .hydro.sloshing import sloshing_modes
 from .kernels import layout as L
 from .model import Scenario, Ship
 from .model._fields import to_mapping
 
 
 def ship_key(ship: Ship, scenario: Scenario) -> str:
-    """Canonical hash of what a ship's packed row depends on (ship, environment, radiation mode)."""
+    """Canonical hash of what a ship's packed rows depend on (ship, environment, solver switches)."""
+    sol = scenario.solver
     blob = json.dumps({"ship": to_mapping(ship), "env": to_mapping(scenario.environment),
-                       "radiation": scenario.solver.radiation}, sort_keys=True)
+                       "radiation": sol.radiation, "sloshing": sol.sloshing, "hull_bending": sol.hull_bending},
+                      sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()
 
 
-def pack_ship(ship: Ship, scenario: Scenario) -> np.ndarray:
-    """One row of the ship table.  Raises ScenarioError for an unstable ship (GM ≤ 0)."""
+def sloshing_oscillators(ship: Ship, scenario: Scenario) -> np.ndarray:
+    """Oscillator rows (layout OS_*) of a ship's partially filled tanks, tank × direction × mode.
+
+    Empty and full tanks, and every tank when ``solver.sloshing = false``, have none: their liquid
+    is a rigid part of the ship's mass.
+    """
+    rows = []
+    if not scenario.solver.sloshing:
+        return np.zeros((0, L.N_OSC))
+    rho, g = scenario.environment.water_density, scenario.environment.gravity
+    for it, tank in enumerate(ship.tanks):
+        if not 0.0 < tank.filling < 1.0:
+            continue
+        (x, y, z), (lx, by, hz) = tank.center, tank.size
+        depth = tank.filling * hz
+        for direction, length in ((0, lx), (1, by)):
+            for mode in sloshing_modes(length, depth, tank.water_mass(rho), tank.modes, g):
+                r = np.zeros(L.N_OSC)
+                r[L.OS_DIR] = direction
+                r[L.OS_X], r[L.OS_Y], r[L.OS_Z] = x, y, ship.z_body(z)
+                r[L.OS_MASS] = mode.mass
+                r[L.OS_OMEGA] = mode.omega
+                r[L.OS_ZETA] = tank.damping_ratio
+                r[L.OS_WALL] = mode.wall_factor
+                r[L.OS_FREEBOARD] = hz - depth
+                r[L.OS_GROUP] = 2 * it + direction
+                rows.append(r)
+    return np.array(rows).reshape(len(rows), L.N_OSC)
+
+
+def pack_ship(ship: Ship, scenario: Scenario, osc: np.ndarray | None = None) -> np.ndarray:
+    """One row of the ship table.  Raises ScenarioError for an unstable ship (GM ≤ 0).
+
+    ``osc``: the ship's sloshing oscillators (:func:`sloshing_oscillators`); their masses are taken
+    out of the ship's mass matrix in their direction (they are separate degrees of freedom).
+    """
     env = scenario.environment
     hs = hydrostatics(ship, env)
     if hs.gm_t <= 0:
@@ -52,6 +91,9 @@ def pack_ship(ship: Ship, scenario: Scenario) -> np.ndarray:
     row[L.SH_LCG] = ship.lcg
     row[L.SH_MASS] = ship.mass
     m = generalised_mass(ship, scenario.solver.radiation)
+    if osc is not None and len(osc):
+        m[0, 0] -= osc[osc[:, L.OS_DIR] == 0, L.OS_MASS].sum()
+        m[1, 1] -= osc[osc[:, L.OS_DIR] == 1, L.OS_MASS].sum()
     row[L.SH_M:L.SH_M + 36] = m.ravel()
     row[L.SH_MINV:L.SH_MINV + 36] = np.linalg.inv(m).ravel()
     row[L.SH_C33] = hs.c33
@@ -69,6 +111,14 @@ def pack_ship(ship: Ship, scenario: Scenario) -> np.ndarray:
         row[L.SH_BOW_LEN] = bow.length
         row[L.SH_TIP_X] = bow.tip[0]
         row[L.SH_TIP_Z] = ship.z_body(bow.tip[1])
+    if ship.hull_girder is not None and scenario.solver.hull_bending:
+        mu = ship.mass * (1.0 + (ship.added_mass[1] if scenario.solver.radiation != "none" else 0.0)) / ship.length
+        row[L.SH_BEAM_ON] = 1.0
+        row[L.SH_BEAM_OMEGA] = natural_frequency(ship.hull_girder.flexural_rigidity, mu, ship.length)
+        row[L.SH_BEAM_ZETA] = ship.hull_girder.damping_ratio
+        row[L.SH_BEAM_MSTAR] = mu * ship.length
+        row[L.SH_BEAM_X0] = ship.lcg + 0.5 * ship.length
+        row[L.SH_BEAM_L] = ship.length
     return row
 
 
@@ -108,6 +158,7 @@ class Packed:
     ship_a: np.ndarray
     ship_b: np.ndarray
     case_table: np.ndarray
+    osc_table: np.ndarray
 
     @property
     def n_cases(self) -> int:
@@ -117,14 +168,23 @@ class Packed:
 def pack_batch(scenarios) -> Packed:
     """Pack many scenarios; each distinct ship is precomputed once."""
     rows: list[np.ndarray] = []
+    oscs: list[np.ndarray] = []
+    n_osc = 0
     index: dict[str, int] = {}
     ia, ib, cases = [], [], []
 
     def ship_row(ship, scn):
+        nonlocal n_osc
         k = ship_key(ship, scn)
         if k not in index:
+            osc = sloshing_oscillators(ship, scn)
+            row = pack_ship(ship, scn, osc)
+            row[L.SH_OSC_START] = n_osc
+            row[L.SH_OSC_COUNT] = len(osc)
+            n_osc += len(osc)
+            oscs.append(osc)
             index[k] = len(rows)
-            rows.append(pack_ship(ship, scn))
+            rows.append(row)
         return index[k]
 
     for scn in scenarios:
@@ -133,4 +193,5 @@ def pack_batch(scenarios) -> Packed:
         cases.append(pack_case(scn))
     return Packed(ship_table=np.ascontiguousarray(np.array(rows).reshape(len(rows), L.N_SHIP)),
                   ship_a=np.array(ia, dtype=np.int64), ship_b=np.array(ib, dtype=np.int64),
-                  case_table=np.ascontiguousarray(np.array(cases).reshape(len(cases), L.N_CASE)))
+                  case_table=np.ascontiguousarray(np.array(cases).reshape(len(cases), L.N_CASE)),
+                  osc_table=np.ascontiguousarray(np.concatenate(oscs) if oscs else np.zeros((0, L.N_OSC))))

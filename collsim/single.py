@@ -35,12 +35,16 @@ def preflight(scenario: Scenario) -> list[str]:
     if dt > period / 40:
         out.append(f"solver.time_step = {dt:g} s gives only {period / dt:.0f} steps per contact period "
                    f"({period:.3g} s); results may not be converged")
-    for ship in (scenario.striking, scenario.struck):
-        if ship.tanks:
-            out.append(f"{ship.key}.tanks: sloshing is not modelled in this version; the liquid moves as a rigid "
-                       "mass with the ship (it is part of the ship's mass)")
-    if scenario.struck.hull_girder is not None:
-        out.append("struck.hull_girder: hull-girder bending is not modelled in this version; the struck ship is rigid")
+    from .hydro.sloshing import SHALLOW_RATIO
+
+    if scenario.solver.sloshing:
+        for ship in (scenario.striking, scenario.struck):
+            for i, t in enumerate(ship.tanks):
+                if 0.0 < t.filling < 1.0:
+                    ratio = t.filling * t.size[2] / max(t.size[0], t.size[1])
+                    if ratio < SHALLOW_RATIO:
+                        out.append(f"{ship.key}.tanks.{i}.filling: water depth / tank length = {ratio:.3f} < "
+                                   f"{SHALLOW_RATIO}: shallow-water sloshing is outside the linear model's range")
     return out
 
 
@@ -121,7 +125,7 @@ def simulate(scenario: Scenario, *, timeseries: bool = True, case_id: int = 0) -
     ts = np.zeros((n_rows, L.N_TS))
     sa = packed.ship_table[packed.ship_a[0]]
     sb = packed.ship_table[packed.ship_b[0]]
-    code = simulate_case(sa, sb, packed.case_table[0], out, path, ts)
+    code = simulate_case(sa, sb, packed.case_table[0], packed.osc_table, out, path, ts)
     ts = ts[: int(out[L.OUT_TS_ROWS])]
     meta = _meta(scenario)
     status = np.array([code])

@@ -76,7 +76,7 @@ def test_shipped_scenarios_balance_energy_and_converge_in_the_time_step(path):
     assert e.max_energy_balance_error < 0.005
     assert e.deformation_energy > 0 and e.plastic_energy <= e.deformation_energy
     parts = (e.kinetic_energy_striking + e.kinetic_energy_struck + e.plastic_energy + e.drag_work_striking
-             + e.drag_work_struck + e.restoring_energy)
+             + e.drag_work_struck + e.restoring_energy + e.sloshing_energy + e.bending_energy)
     assert parts == pytest.approx(e.available_energy, rel=0.005)
     half = collsim.simulate(scn.replace(**{"solver.time_step": scn.time_step / 2}), timeseries=False)
     e2, p1, p2 = half.energy.iloc[0], res.penetration.iloc[0], half.penetration.iloc[0]

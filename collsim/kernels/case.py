@@ -20,10 +20,14 @@ import math
 import numpy as np
 
 from ._jit import jit
+from .complementary import (beam_energy, beam_rhs, max_wave_ratio, slosh_energies, slosh_rhs,
+                            slosh_wrench)
 from .contact import VIRGIN, contact_eval
 from .hydro import drag_wrench, restoring_wrench
 from .integrator import N_STAGES, DP5_C, dp5_error_norm, dp5_solution, dp5_stage_state
-from .layout import (CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX, CD_MX, CD_NSUM,
+from .layout import (BEAM_P, BEAM_PD, GG_PHI_C, OUT_MAX_BEND, OUT_MAX_WAVE, SH_BEAM_L, SH_BEAM_ON,
+                     SH_BEAM_X0, SH_LCG, SH_OSC_COUNT, STATUS_SLOSH_ROOF, TS_BEAM_P, TS_BEAM_PD, TS_BEND_DEFL,
+                     TS_V_MID, TS_WAVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX, CD_MX, CD_NSUM,
                      CD_GRID_OUT, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VN, CP_ANGLE, CP_DRAG,
                      CP_DT, CP_MU, CP_N_ELEMENTS, CP_N_STEPS, CP_NU, CP_OUTPUT_INTERVAL, CP_RESTORING, CP_RHO,
                      CP_ROLL_LIMIT, CP_SLIDE, CP_SPEED, CP_STAGE_CONTACT, CP_STRUCK_SPEED, CP_X_CONTACT,
@@ -134,12 +138,23 @@ def grid_geometry(sa, sb, cp, gg):
     gg[GG_NW] = nw
     gg[GG_Z_KEEL] = -sb[SH_KG]
     gg[GG_Z_DECK] = sb[SH_D] - sb[SH_KG]
+    if sb[SH_BEAM_ON] > 0.5:
+        gg[GG_PHI_C] = mode_shape(cp[CP_X_CONTACT] + sb[SH_BEAM_X0], sb[SH_BEAM_L])
+    else:
+        gg[GG_PHI_C] = 0.0
     return nu, nw
 
 
 @jit
-def collision_rhs(y, dydt, sa, sb, cp, gg, grid, held, diag, Rs, vec, wk):
-    """dy/dt of the coupled system (both ships + work accumulators) with the held forces."""
+def mode_shape(x, length):
+    """First free–free bending mode φ(x), x from the aft end (collsim.hydro.beam's twin)."""
+    bx = 4.730040745 / length * x
+    return math.cosh(bx) + math.cos(bx) - 0.9825022146 * (math.sinh(bx) + math.sin(bx))
+
+
+@jit
+def collision_rhs(y, dydt, sa, sb, cp, osc, gg, grid, held, diag, Rs, vec, wk):
+    """dy/dt of the coupled system (both ships, bending mode, sloshing masses, work accumulators)."""
     if cp[CP_STAGE_CONTACT] > 0.5:
         contact_eval(y, sa, sb, cp, gg, grid, False, held[HF_VREG], Rs, vec, held, diag)
     RA = Rs[0]
@@ -150,6 +165,8 @@ def collision_rhs(y, dydt, sa, sb, cp, gg, grid, held, diag, Rs, vec, wk):
     restB = wk[6:12]
     totA = wk[12:18]
     totB = wk[18:24]
+    sloA = wk[24:30]
+    sloB = wk[30:36]
     if cp[CP_RESTORING] > 0.5:
         restoring_wrench(sa, y, ST_A, RA, restA)
         restoring_wrench(sb, y, ST_B, RB, restB)
@@ -157,34 +174,42 @@ def collision_rhs(y, dydt, sa, sb, cp, gg, grid, held, diag, Rs, vec, wk):
         for i in range(6):
             restA[i] = 0.0
             restB[i] = 0.0
+    o_osc_a = N_STATE
+    o_osc_b = N_STATE + 2 * int(sa[SH_OSC_COUNT])
+    slosh_wrench(osc, sa, y, o_osc_a, sloA)
+    slosh_wrench(osc, sb, y, o_osc_b, sloB)
     for i in range(6):
-        totA[i] = held[HF_CONTACT_A + i] + held[HF_DRAG_A + i] + restA[i]
-        totB[i] = held[HF_CONTACT_B + i] + held[HF_DRAG_B + i] + restB[i]
+        totA[i] = held[HF_CONTACT_A + i] + held[HF_DRAG_A + i] + restA[i] + sloA[i]
+        totB[i] = held[HF_CONTACT_B + i] + held[HF_DRAG_B + i] + restB[i] + sloB[i]
     ship_rhs(sa, y, ST_A, totA, RA, dydt)
     ship_rhs(sb, y, ST_B, totB, RB, dydt)
+    damp = slosh_rhs(osc, sa, y, ST_A, o_osc_a, dydt) + slosh_rhs(osc, sb, y, ST_B, o_osc_b, dydt)
+    q_force = gg[GG_PHI_C] * held[HF_CONTACT_B + 1]         # generalised force on the bending mode
+    beam_damp = beam_rhs(sb, y, q_force, dydt)
     dydt[W_CONTACT] = -(wrench_power(held[HF_CONTACT_A:HF_CONTACT_A + 6], y, ST_A)
-                        + wrench_power(held[HF_CONTACT_B:HF_CONTACT_B + 6], y, ST_B))
+                        + wrench_power(held[HF_CONTACT_B:HF_CONTACT_B + 6], y, ST_B) + q_force * y[BEAM_PD])
     dydt[W_FRICTION] = -(wrench_power(held[HF_FRICTION_A:HF_FRICTION_A + 6], y, ST_A)
-                         + wrench_power(held[HF_FRICTION_B:HF_FRICTION_B + 6], y, ST_B))
+                         + wrench_power(held[HF_FRICTION_B:HF_FRICTION_B + 6], y, ST_B)
+                         + gg[GG_PHI_C] * held[HF_FRICTION_B + 1] * y[BEAM_PD])
     dydt[W_DRAG_A] = -wrench_power(held[HF_DRAG_A:HF_DRAG_A + 6], y, ST_A)
     dydt[W_DRAG_B] = -wrench_power(held[HF_DRAG_B:HF_DRAG_B + 6], y, ST_B)
     dydt[W_REST_A] = -wrench_power(restA, y, ST_A)
     dydt[W_REST_B] = -wrench_power(restB, y, ST_B)
     dydt[W_RAD_A] = 0.0
     dydt[W_RAD_B] = 0.0
-    dydt[W_SLOSH] = 0.0
-    dydt[W_BEND] = 0.0
+    dydt[W_SLOSH] = damp
+    dydt[W_BEND] = beam_damp
 
 
 @jit
-def collision_step(y, h, K, ytmp, ynew, sa, sb, cp, gg, grid, held, diag, Rs, vec, wk):
+def collision_step(y, h, K, ytmp, ynew, sa, sb, cp, osc, gg, grid, held, diag, Rs, vec, wk):
     """One DP5 step of size h from y into ynew; returns the scaled embedded error norm."""
-    collision_rhs(y, K[0], sa, sb, cp, gg, grid, held, diag, Rs, vec, wk)
+    collision_rhs(y, K[0], sa, sb, cp, osc, gg, grid, held, diag, Rs, vec, wk)
     for s in range(1, 6):
         dp5_stage_state(y, K, s, h, ytmp)
-        collision_rhs(ytmp, K[s], sa, sb, cp, gg, grid, held, diag, Rs, vec, wk)
+        collision_rhs(ytmp, K[s], sa, sb, cp, osc, gg, grid, held, diag, Rs, vec, wk)
     dp5_solution(y, K, h, ynew)
-    collision_rhs(ynew, K[N_STAGES - 1], sa, sb, cp, gg, grid, held, diag, Rs, vec, wk)
+    collision_rhs(ynew, K[N_STAGES - 1], sa, sb, cp, osc, gg, grid, held, diag, Rs, vec, wk)
     return dp5_error_norm(K, h, y, ynew, N_ERR_STATE)
 
 
@@ -249,15 +274,26 @@ def friction_vreg(y, sa, sb, cp, diag, Rs, vec, dn):
 
 
 @jit
-def _energy_balance(y, sa, sb, e0):
-    ke = kinetic_energy(sa, y, ST_A) + kinetic_energy(sb, y, ST_B)
-    absorbed = (y[W_CONTACT] + y[W_DRAG_A] + y[W_DRAG_B] + y[W_REST_A] + y[W_REST_B] + y[W_RAD_A] + y[W_RAD_B]
-                + y[W_SLOSH] + y[W_BEND])
-    return (e0 - ke - absorbed) / e0
+def energies(y, sa, sb, osc):
+    """(KE of A, KE of B — liquid moving with the tanks included —, sloshing energy, bending energy)."""
+    o_osc_b = N_STATE + 2 * int(sa[SH_OSC_COUNT])
+    rig_a, slo_a = slosh_energies(osc, sa, y, ST_A, N_STATE)
+    rig_b, slo_b = slosh_energies(osc, sb, y, ST_B, o_osc_b)
+    ke_a = kinetic_energy(sa, y, ST_A) + rig_a
+    ke_b = kinetic_energy(sb, y, ST_B) + rig_b
+    return ke_a, ke_b, slo_a + slo_b + y[W_SLOSH], beam_energy(sb, y)
 
 
 @jit
-def _record_ts(ts, row, t, y, sa, sb, diag, bal):
+def _energy_balance(y, sa, sb, osc, e0):
+    ke_a, ke_b, slosh, bend = energies(y, sa, sb, osc)
+    absorbed = (y[W_CONTACT] + y[W_DRAG_A] + y[W_DRAG_B] + y[W_REST_A] + y[W_REST_B] + y[W_RAD_A] + y[W_RAD_B]
+                + slosh + bend)
+    return (e0 - ke_a - ke_b - absorbed) / e0
+
+
+@jit
+def _record_ts(ts, row, t, y, sa, sb, osc, gg, diag, bal, wave):
     ts[row, TS_T] = t
     for i in range(12):
         ts[row, TS_A + i] = y[ST_A + i]
@@ -272,39 +308,55 @@ def _record_ts(ts, row, t, y, sa, sb, diag, bal):
     ts[row, TS_TIP_Y] = diag[CD_TIP_Y]
     ts[row, TS_E_DEF] = y[W_CONTACT]
     ts[row, TS_E_FRIC] = y[W_FRICTION]
-    ts[row, TS_E_KIN_A] = kinetic_energy(sa, y, ST_A)
-    ts[row, TS_E_KIN_B] = kinetic_energy(sb, y, ST_B)
+    ke_a, ke_b, slosh, bend = energies(y, sa, sb, osc)
+    ts[row, TS_E_KIN_A] = ke_a
+    ts[row, TS_E_KIN_B] = ke_b
     ts[row, TS_E_RAD_A] = y[W_RAD_A]
     ts[row, TS_E_RAD_B] = y[W_RAD_B]
     ts[row, TS_E_DRAG_A] = y[W_DRAG_A]
     ts[row, TS_E_DRAG_B] = y[W_DRAG_B]
     ts[row, TS_E_REST] = y[W_REST_A] + y[W_REST_B]
-    ts[row, TS_E_SLOSH] = y[W_SLOSH]
-    ts[row, TS_E_BEND] = y[W_BEND]
+    ts[row, TS_E_SLOSH] = slosh
+    ts[row, TS_E_BEND] = bend
     ts[row, TS_BALANCE] = bal
+    ts[row, TS_BEAM_P] = y[BEAM_P]
+    ts[row, TS_BEAM_PD] = y[BEAM_PD]
+    ts[row, TS_BEND_DEFL] = gg[GG_PHI_C] * y[BEAM_P]
+    # sway velocity at midship (body x = −lcg), with the bending mode's velocity there
+    v_mid = y[ST_B + 7] - sb[SH_LCG] * y[ST_B + 11]
+    if sb[SH_BEAM_ON] > 0.5:
+        v_mid += mode_shape(0.5 * sb[SH_BEAM_L], sb[SH_BEAM_L]) * y[BEAM_PD]
+    ts[row, TS_V_MID] = v_mid
+    ts[row, TS_WAVE] = wave
 
 
 @jit
-def simulate_case(sa, sb, cp, out, path, ts):
+def simulate_case(sa, sb, cp, osc, out, path, ts):
     """Simulate one case; fill ``out`` (N_OUT), ``path`` (PATH_N × 2) and up to ``ts.shape[0]``
-    rows of ``ts`` (N_TS columns; pass a 0-row array for none).  Returns the status code."""
+    rows of ``ts`` (N_TS columns; pass a 0-row array for none).  ``osc`` is the oscillator table
+    the ships' SH_OSC_* slots point into.  Returns the status code."""
     n_max = int(cp[CP_N_STEPS])
     dt = cp[CP_DT]
-    y = np.zeros(N_STATE)
-    ynew = np.zeros(N_STATE)
-    ytmp = np.zeros(N_STATE)
-    K = np.zeros((N_STAGES, N_STATE))
+    n_state = N_STATE + 2 * (int(sa[SH_OSC_COUNT]) + int(sb[SH_OSC_COUNT]))
+    y = np.zeros(n_state)
+    ynew = np.zeros(n_state)
+    ytmp = np.zeros(n_state)
+    K = np.zeros((N_STAGES, n_state))
     held = np.zeros(N_HELD)
     diag = np.zeros(N_DIAG)
     gg = np.zeros(N_GRID)
     Rs = np.zeros((3, 3, 3))
     vec = np.zeros(32)
-    wk = np.zeros(24)
+    wk = np.zeros(40)
     hist = np.empty((n_max + 1, 4))
     initial_state(sa, sb, cp, y)
     nu, nw = grid_geometry(sa, sb, cp, gg)
     grid = np.full((nu, nw), VIRGIN)
-    e0 = kinetic_energy(sa, y, ST_A) + kinetic_energy(sb, y, ST_B)
+    ke_a0, ke_b0, _, _ = energies(y, sa, sb, osc)
+    e0 = ke_a0 + ke_b0
+    o_osc_b = N_STATE + 2 * int(sa[SH_OSC_COUNT])
+    max_wave = 0.0
+    max_bend = 0.0
     rho = cp[CP_RHO]
     nuv = cp[CP_NU]
     drag_on = cp[CP_DRAG] > 0.5
@@ -360,10 +412,13 @@ def simulate_case(sa, sb, cp, out, path, ts):
             n_hist += 1
         max_pen = max(max_pen, diag[CD_PEN])
         wmax = max(wmax, y[W_CONTACT])
-        bal = _energy_balance(y, sa, sb, e0)
+        bal = _energy_balance(y, sa, sb, osc, e0)
         max_bal = max(max_bal, abs(bal))
+        wave = max(max_wave_ratio(osc, sa, y, N_STATE), max_wave_ratio(osc, sb, y, o_osc_b))
+        max_wave = max(max_wave, wave)
+        max_bend = max(max_bend, abs(gg[GG_PHI_C] * y[BEAM_P]))
         if n_ts > 0 and n % interval == 0 and ts_rows < n_ts:
-            _record_ts(ts, ts_rows, t, y, sa, sb, diag, bal)
+            _record_ts(ts, ts_rows, t, y, sa, sb, osc, gg, diag, bal, wave)
             ts_rows += 1
         if diag[CD_OVERRUN] > 0.5:
             status = STATUS_BOW_OVERRUN
@@ -380,9 +435,9 @@ def simulate_case(sa, sb, cp, out, path, ts):
         if n == n_max:
             status = STATUS_MAX_DURATION if started else STATUS_NO_CONTACT
             break
-        err = collision_step(y, dt, K, ytmp, ynew, sa, sb, cp, gg, grid, held, diag, Rs, vec, wk)
+        err = collision_step(y, dt, K, ytmp, ynew, sa, sb, cp, osc, gg, grid, held, diag, Rs, vec, wk)
         finite = True
-        for i in range(N_STATE):
+        for i in range(n_state):
             if not math.isfinite(ynew[i]):
                 finite = False
                 break
@@ -390,7 +445,7 @@ def simulate_case(sa, sb, cp, out, path, ts):
             status = STATUS_NON_FINITE
             break
         max_err = max(max_err, err)
-        for i in range(N_STATE):
+        for i in range(n_state):
             y[i] = ynew[i]
     # ---- results
     nanv = math.nan
@@ -399,16 +454,21 @@ def simulate_case(sa, sb, cp, out, path, ts):
     out[OUT_PLASTIC] = y[W_CONTACT]
     out[OUT_ELASTIC] = wmax - y[W_CONTACT]
     out[OUT_FRICTION] = y[W_FRICTION]
-    out[OUT_KE_A] = kinetic_energy(sa, y, ST_A)
-    out[OUT_KE_B] = kinetic_energy(sb, y, ST_B)
+    ke_a, ke_b, slosh_e, bend_e = energies(y, sa, sb, osc)
+    out[OUT_KE_A] = ke_a
+    out[OUT_KE_B] = ke_b
     out[OUT_RAD_A] = y[W_RAD_A]
     out[OUT_RAD_B] = y[W_RAD_B]
     out[OUT_DRAG_A] = y[W_DRAG_A]
     out[OUT_DRAG_B] = y[W_DRAG_B]
     out[OUT_RESTORING] = y[W_REST_A] + y[W_REST_B]
-    out[OUT_SLOSHING] = y[W_SLOSH]
-    out[OUT_BENDING] = y[W_BEND]
-    out[OUT_BALANCE] = _energy_balance(y, sa, sb, e0)
+    out[OUT_SLOSHING] = slosh_e
+    out[OUT_BENDING] = bend_e
+    out[OUT_MAX_WAVE] = max_wave
+    out[OUT_MAX_BEND] = max_bend
+    if status == STATUS_OK and max_wave > 1.0:
+        status = STATUS_SLOSH_ROOF
+    out[OUT_BALANCE] = _energy_balance(y, sa, sb, osc, e0)
     out[OUT_MAX_BALANCE] = max(max_bal, abs(out[OUT_BALANCE]))
     out[OUT_MAX_ERR] = max_err
     out[OUT_MAX_PEN] = max(max_pen, 0.0)

@@ -49,7 +49,7 @@ about B's COG, each in its own body frame.
 import math
 
 from ._jit import jit
-from .layout import (CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX, CD_GRID_OUT,
+from .layout import (BEAM_P, BEAM_PD, GG_PHI_C, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX, CD_GRID_OUT,
                      CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VN, CP_MU,
                      CP_SIGMA, CP_SPRINGBACK, GG_D0, GG_DU, GG_DW, GG_E1, GG_E2, GG_N, GG_NU, GG_NW, GG_O,
                      GG_PLANE, GG_U0, GG_W0, GG_Z_DECK, GG_Z_KEEL, HF_CONTACT_A, HF_CONTACT_B, HF_FRICTION_A,
@@ -116,7 +116,10 @@ def contact_eval(y, sa, sb, cp, gg, grid, update, vreg, Rs, vec, held, diag):
         nA[i] = RBA[0, i] * gg[GG_N] + RBA[1, i] * gg[GG_N + 1] + RBA[2, i] * gg[GG_N + 2]
         RABt[i] = RBA[0, i] * t[0] + RBA[1, i] * t[1] + RBA[2, i] * t[2]
     Nx, Ny, Nz = gg[GG_N], gg[GG_N + 1], gg[GG_N + 2]
-    plane = gg[GG_PLANE]
+    # hull-girder bending moves the side (and its foam) by w = φ(x_c)·p along B's y
+    bend_w = gg[GG_PHI_C] * y[BEAM_P]
+    bend_v = gg[GG_PHI_C] * y[BEAM_PD]
+    plane = gg[GG_PLANE] + bend_w
     d_off = Nx * t[0] + Ny * t[1] + Nz * t[2] + plane          # depth(q) = nA·q + d_off
     ne1 = Nx * gg[GG_E1] + Ny * gg[GG_E1 + 1] + Nz * gg[GG_E1 + 2]
     ne2 = Nx * gg[GG_E2] + Ny * gg[GG_E2 + 1] + Nz * gg[GG_E2 + 2]
@@ -130,9 +133,9 @@ def contact_eval(y, sa, sb, cp, gg, grid, update, vreg, Rs, vec, held, diag):
     for i in range(3):
         VB[i] = RBA[0, i] * y[ST_B + 6] + RBA[1, i] * y[ST_B + 7] + RBA[2, i] * y[ST_B + 8]
         OB[i] = RBA[0, i] * y[ST_B + 9] + RBA[1, i] * y[ST_B + 10] + RBA[2, i] * y[ST_B + 11]
-    U0x = ua - VB[0] - (OB[1] * RABt[2] - OB[2] * RABt[1])
-    U0y = va - VB[1] - (OB[2] * RABt[0] - OB[0] * RABt[2])
-    U0z = wa - VB[2] - (OB[0] * RABt[1] - OB[1] * RABt[0])
+    U0x = ua - VB[0] - (OB[1] * RABt[2] - OB[2] * RABt[1]) - bend_v * RBA[1, 0]
+    U0y = va - VB[1] - (OB[2] * RABt[0] - OB[0] * RABt[2]) - bend_v * RBA[1, 1]
+    U0z = wa - VB[2] - (OB[0] * RABt[1] - OB[1] * RABt[0]) - bend_v * RBA[1, 2]
     Wx, Wy, Wz = pa - OB[0], qa - OB[1], ra - OB[2]
     # --- analytic depth of the bulb: D(r) = D0 − n_x c r² + ρ r on the section of radius r
     nx, ny, nz = nA[0], nA[1], nA[2]
@@ -398,7 +401,7 @@ def contact_eval(y, sa, sb, cp, gg, grid, update, vreg, Rs, vec, held, diag):
         diag[CD_MX + k] = held[HF_CONTACT_B + 3 + k]
     diag[CD_PEN] = pen
     diag[CD_TIP_X] = ptx + sb[SH_LCG]
-    diag[CD_TIP_Y] = tip_depth
+    diag[CD_TIP_Y] = tip_depth                 # relative to the (deflected) side
     diag[CD_TIP_Z] = ptz + sb[SH_KG]
     diag[CD_OVERRUN] = 1.0 if overrun else 0.0
     diag[CD_GRID_OUT] = 1.0 if grid_out else 0.0

@@ -8,6 +8,8 @@ Packed inputs of a batch (built by ``collsim.pack``, read by ``simulate_batch``)
     case_table  float64[n_cases, N_CASE]   one row per case (collision, side, environment, solver)
     ship_a      int64[n_cases]             row of ship_table for the striking ship A
     ship_b      int64[n_cases]             row of ship_table for the struck ship B
+    osc_table   float64[n_osc, N_OSC]      sloshing oscillators of all distinct ships; a ship's rows
+                                           are SH_OSC_START .. + SH_OSC_COUNT
 
 Outputs::
 
@@ -18,8 +20,8 @@ Outputs::
 
 State vector of one case (integrated by DP5)::
 
-    [ A: x y z φ θ ψ u v w p q r | B: same | work accumulators W_* ]
-      0 .. 11                      12 .. 23   24 .. N_STATE-1
+    [ A: x y z φ θ ψ u v w p q r | B: same | W_* | p ṗ | ξ ξ̇ per oscillator (A's, then B's) ]
+      0 .. 11                      12 .. 23   24 ..     N_STATE ..
 
 Every index below is a module constant (Numba freezes module globals at compile time).
 """
@@ -60,7 +62,30 @@ SH_BOW_C = _s.take()        # paraboloid c [m]
 SH_BOW_LEN = _s.take()      # usable axial length [m]
 SH_TIP_X = _s.take()        # tip, body x [m]
 SH_TIP_Z = _s.take()        # tip, body z [m]
+SH_OSC_START = _s.take()    # first row of this ship's sloshing oscillators in the oscillator table
+SH_OSC_COUNT = _s.take()    # number of oscillators (tanks × 2 directions × modes; 0: liquid rigid)
+SH_BEAM_ON = _s.take()      # 1.0: first horizontal bending mode of the hull girder modelled
+SH_BEAM_OMEGA = _s.take()   # ω1 [rad/s]
+SH_BEAM_ZETA = _s.take()    # damping ratio
+SH_BEAM_MSTAR = _s.take()   # modal mass μL [kg]
+SH_BEAM_X0 = _s.take()      # beam coordinate (from the aft end) of the COG [m]
+SH_BEAM_L = _s.take()       # beam length [m]
 N_SHIP = _s.n
+
+# ---------------------------------------------------------------- sloshing oscillator table
+# one row per oscillating mass (Graham & Rodriguez): tank × direction × mode, grouped by ship
+_s = _Slots()
+OS_DIR = _s.take()          # 0: surge (body x), 1: sway (body y)
+OS_X = _s.take()            # tank centre, body frame [m]
+OS_Y = _s.take()
+OS_Z = _s.take()
+OS_MASS = _s.take()         # m_n [kg]
+OS_OMEGA = _s.take()        # ω_n [rad/s]
+OS_ZETA = _s.take()         # damping ratio ζ_n
+OS_WALL = _s.take()         # wall elevation per unit displacement of the mass
+OS_FREEBOARD = _s.take()    # tank height − water depth [m]
+OS_GROUP = _s.take()        # tank·2 + direction: the modes whose wall elevations add up
+N_OSC = _s.n
 
 # ---------------------------------------------------------------- case table
 _s = _Slots()
@@ -102,9 +127,11 @@ W_REST_A = _s.take()        # work against hydrostatic restoring (stored energy)
 W_REST_B = _s.take()
 W_RAD_A = _s.take()         # radiation damping work (issue 3) [J]
 W_RAD_B = _s.take()
-W_SLOSH = _s.take()         # sloshing energy (issue 4) [J]
-W_BEND = _s.take()          # hull-girder bending energy (issue 4) [J]
-N_STATE = _s.n
+W_SLOSH = _s.take()         # work of the sloshing dampers [J]
+W_BEND = _s.take()          # work of the hull-girder modal damping [J]
+BEAM_P = _s.take()          # modal coordinate p of B's first bending mode [m]
+BEAM_PD = _s.take()         # ṗ [m/s]
+N_STATE = _s.n              # fixed part; then 2 states (ξ, ξ̇) per sloshing oscillator, A's first
 N_ERR_STATE = 24            # states entering the DP5 error norm (the ships' motions)
 
 # ---------------------------------------------------------------- held forces (per step)
@@ -156,6 +183,7 @@ GG_NU = _s.take()           # number of cells
 GG_NW = _s.take()
 GG_Z_KEEL = _s.take()       # B's keel and deck, B frame z [m]
 GG_Z_DECK = _s.take()
+GG_PHI_C = _s.take()        # bending mode shape φ at the contact point
 N_GRID = _s.n
 
 # ---------------------------------------------------------------- result row
@@ -192,6 +220,8 @@ OUT_END_TIME = _s.take()    # time at which the run ended [s]
 OUT_N_STEPS = _s.take()
 OUT_TS_ROWS = _s.take()     # rows written to the time series
 OUT_MAX_BALANCE = _s.take() # max |balance residual| over the run (relative)
+OUT_MAX_WAVE = _s.take()    # max sloshing wall elevation / tank freeboard (> 1: reaches the roof)
+OUT_MAX_BEND = _s.take()    # max |bending deflection| at the contact point [m]
 N_OUT = _s.n
 
 PATH_N = 64                 # points of the resampled penetration path
@@ -220,6 +250,11 @@ TS_E_REST = _s.take()
 TS_E_SLOSH = _s.take()
 TS_E_BEND = _s.take()
 TS_BALANCE = _s.take()
+TS_BEAM_P = _s.take()       # modal coordinate of B's bending mode
+TS_BEAM_PD = _s.take()
+TS_BEND_DEFL = _s.take()    # bending deflection at the contact point, φ(x_c)·p
+TS_V_MID = _s.take()        # B's sway velocity at midship, bending included
+TS_WAVE = _s.take()         # max sloshing wall elevation / freeboard
 N_TS = _s.n
 
 # ---------------------------------------------------------------- status codes
@@ -230,7 +265,8 @@ STATUS_BOW_OVERRUN = 3
 STATUS_MAX_DURATION = 4
 STATUS_GRID_EXCEEDED = 5
 STATUS_NO_CONTACT = 6
+STATUS_SLOSH_ROOF = 7       # ran to the end, but the sloshing reached a tank roof: linear model invalid
 STATUS_NAMES = ("ok", "non_finite", "roll_limit", "bow_overrun", "max_duration", "contact_grid_exceeded",
-                "no_contact")
+                "no_contact", "sloshing_roof")
 
 del _s
