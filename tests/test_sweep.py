@@ -289,7 +289,7 @@ def test_summarize_cli_and_shipped_example_sweeps(tmp_path):
     df = collsim.read_results(tmp_path / "mc")
     assert len(df) == 400
     assert set(df.status) <= {"ok", "bow_overrun", "roll_limit", "contact_grid_exceeded", "sloshing_roof"}
-    assert (df.status == "ok").mean() > 0.85
+    assert df.status.isin(["ok", "sloshing_roof"]).mean() > 0.95          # ran through; none failed numerically
     assert df["collision.angle"].between(5, 175).all()
     res = CliRunner().invoke(main, ["summarize", str(tmp_path / "mc")])
     assert res.exit_code == 0 and "deformation_energy" in res.output and "q50" in res.output
@@ -301,4 +301,5 @@ def test_summarize_cli_and_shipped_example_sweeps(tmp_path):
 def test_every_shipped_sweep_runs(tmp_path, path):
     report = collsim.sweep(path, tmp_path / "out", progress=False)
     assert report.n_cases == len(plan(load_sweep(path)).cases) > 0
-    assert report.status_counts.get("ok", 0) >= 0.85 * report.n_cases
+    assert "non_finite" not in report.status_counts
+    assert report.status_counts.get("ok", 0) + report.status_counts.get("sloshing_roof", 0) >= 0.95 * report.n_cases
