@@ -70,7 +70,9 @@ def test_energy_is_bounded_by_sticking_and_never_negative(angle, ecc, mu, mass_r
     assert 0.0 <= z.energy_sliding <= z.energy_sticking * (1 + 1e-12)
     if z.sticking:
         assert z.energy_sliding == pytest.approx(z.energy_sticking, rel=1e-9)
-    assert z.normal >= -1e-12 and z.tangential >= -1e-12
+    # the split into normal and tangential parts sums to the total (each part alone may be slightly
+    # negative: W couples the directions, e.g. sticking near 90° with an eccentric contact)
+    assert z.normal + z.tangential == pytest.approx(z.energy, rel=1e-12, abs=1e-15)
     assert z.energy <= scn.collision.speed ** 2 * 0.5 * scn.striking.mass * (1 + scn.striking.added_mass[0])
     assert z.sticking == (mu >= z.critical_friction)
 
