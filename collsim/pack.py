@@ -28,6 +28,11 @@ from .model import Scenario, Ship
 from .model._fields import to_mapping
 
 
+#: largest ω·Δt of a sloshing or bending mode: DP5 is stable to about 3.3 on the imaginary axis, and
+#: the held contact force needs the modes resolved (20 steps per period ≈ 0.31; 1.0 is 6 steps)
+MAX_OMEGA_DT = 1.0
+
+
 def ship_key(ship: Ship, scenario: Scenario) -> str:
     """Canonical hash of what a ship's packed rows depend on (ship, environment, solver switches)."""
     sol = scenario.solver
@@ -113,13 +118,29 @@ def pack_ship(ship: Ship, scenario: Scenario, osc: np.ndarray | None = None) -> 
         row[L.SH_TIP_Z] = ship.z_body(bow.tip[1])
     if ship.hull_girder is not None and scenario.solver.hull_bending:
         mu = ship.mass * (1.0 + (ship.added_mass[1] if scenario.solver.radiation != "none" else 0.0)) / ship.length
+        om = natural_frequency(ship.hull_girder.flexural_rigidity, mu, ship.length)
         row[L.SH_BEAM_ON] = 1.0
-        row[L.SH_BEAM_OMEGA] = natural_frequency(ship.hull_girder.flexural_rigidity, mu, ship.length)
+        row[L.SH_BEAM_OMEGA] = om
         row[L.SH_BEAM_ZETA] = ship.hull_girder.damping_ratio
         row[L.SH_BEAM_MSTAR] = mu * ship.length
         row[L.SH_BEAM_X0] = ship.lcg + 0.5 * ship.length
         row[L.SH_BEAM_L] = ship.length
     return row
+
+
+def check_time_step(ship: Ship, row: np.ndarray, osc: np.ndarray, scenario: Scenario) -> None:
+    """The fixed step must resolve the ship's sloshing and bending modes (ω·Δt <= MAX_OMEGA_DT)."""
+    dt = scenario.time_step
+    if len(osc) and osc[:, L.OS_OMEGA].max() * dt > MAX_OMEGA_DT:
+        w = osc[:, L.OS_OMEGA].max()
+        raise ScenarioError("solver.time_step", f"too coarse for the fastest sloshing mode of {ship.key}.tanks "
+                            f"(ω = {w:.4g} rad/s: ω·Δt must stay below {MAX_OMEGA_DT})", dt,
+                            f"<= {MAX_OMEGA_DT / w:.3g} s, or fewer modes")
+    om = row[L.SH_BEAM_OMEGA]
+    if row[L.SH_BEAM_ON] > 0.5 and om * dt > MAX_OMEGA_DT:
+        raise ScenarioError("solver.time_step", f"too coarse for the hull girder's first bending mode "
+                            f"(ω1 = {om:.4g} rad/s from {ship.key}.hull_girder.flexural_rigidity: ω1·Δt must "
+                            f"stay below {MAX_OMEGA_DT})", dt, f"<= {MAX_OMEGA_DT / om:.3g} s")
 
 
 def n_steps(scenario: Scenario) -> int:
@@ -185,7 +206,9 @@ def pack_batch(scenarios) -> Packed:
             oscs.append(osc)
             index[k] = len(rows)
             rows.append(row)
-        return index[k]
+        i = index[k]
+        check_time_step(ship, rows[i], oscs[i] if len(oscs[i]) else np.zeros((0, L.N_OSC)), scn)
+        return i
 
     for scn in scenarios:
         ia.append(ship_row(scn.striking, scn))

@@ -100,8 +100,12 @@ def test_batch_kernel_equals_single_runs_bit_for_bit():
         np.testing.assert_array_equal(out[i, L.OUT_MAX_PEN], single.penetration.max_penetration.iloc[0])
         np.testing.assert_array_equal(path[i, :, 0], single.penetration.path_x.iloc[0])
     # distinct ships are packed once: the dry model-scale scenarios share their two ships
-    n_distinct = len({json.dumps(collsim.load_scenario(p).to_dict()[k], sort_keys=True)
-                      for p in SCENARIO_FILES for k in ("striking", "struck")})
+    def distinct(p, k):
+        d = collsim.load_scenario(p).to_dict()
+        return json.dumps([d[k], d["environment"], d["solver"]["sloshing"], d["solver"]["hull_bending"],
+                           d["solver"]["radiation"]], sort_keys=True)
+
+    n_distinct = len({distinct(p, k) for p in SCENARIO_FILES for k in ("striking", "struck")})
     assert packed.ship_table.shape[0] == n_distinct < 2 * len(scns)
 
 

@@ -32,6 +32,8 @@ ENERGY_COLUMNS = [
     ("max_energy_balance_error", L.OUT_MAX_BALANCE, "1", "maximum |energy balance error| over the run"),
     ("max_error_estimate", L.OUT_MAX_ERR, "1",
      "maximum DP5 embedded error norm per step, scaled by 1e-6 + 1e-3|y| (<= 1: RK45 would accept)"),
+    ("max_sloshing_wave_ratio", L.OUT_MAX_WAVE, "1",
+     "largest sloshing wall elevation / tank freeboard over the run (> 1: status sloshing_roof)"),
 ]
 
 #: decoupled estimates beside the coupled ones (computed in closed form by collsim.decoupled)
@@ -54,6 +56,7 @@ PENETRATION_COLUMNS = [
     ("contact_duration", L.OUT_CONTACT_DUR, "s", "time from first to last step with contact force"),
     ("sliding_distance", L.OUT_SLIDE, "m", "path length of the tip parallel to the side during contact"),
     ("end_time", L.OUT_END_TIME, "s", "simulated time at which the run ended"),
+    ("max_bending_deflection", L.OUT_MAX_BEND, "m", "largest hull-girder deflection of B at the contact point"),
 ]
 
 PATH_COLUMNS = [
@@ -93,7 +96,12 @@ TIMESERIES_COLUMNS = (
        ("restoring_energy", L.TS_E_REST, "J", "energy stored in hydrostatic restoring"),
        ("sloshing_energy", L.TS_E_SLOSH, "J", "sloshing energy"),
        ("bending_energy", L.TS_E_BEND, "J", "hull-girder bending energy"),
-       ("energy_balance_error", L.TS_BALANCE, "1", "relative energy balance residual")]
+       ("energy_balance_error", L.TS_BALANCE, "1", "relative energy balance residual"),
+       ("bending_coordinate", L.TS_BEAM_P, "m", "modal coordinate p of B's first horizontal bending mode"),
+       ("bending_velocity", L.TS_BEAM_PD, "m/s", "ṗ"),
+       ("bending_deflection", L.TS_BEND_DEFL, "m", "bending deflection of B's side at the contact, φ(x_c)·p"),
+       ("struck_v_midship", L.TS_V_MID, "m/s", "B's sway velocity at midship, bending included"),
+       ("sloshing_wave_ratio", L.TS_WAVE, "1", "largest sloshing wall elevation / tank freeboard")]
 )
 
 COMMON_FIELDS = [
