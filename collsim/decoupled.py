@@ -148,8 +148,45 @@ def decoupled_damage(scenario, normal_energy: float) -> tuple[float, float]:
     return depth, length
 
 
+def zhang_energy_batch(scenarios, restitution: float = 0.0) -> np.ndarray:
+    """:func:`zhang` energies of many scenarios at once (NumPy over cases, the same formulas):
+    the sweep's per-case decoupled column without a Python loop over the algebra."""
+    n = len(scenarios)
+    P = np.empty((n, 14))
+    for i, scn in enumerate(scenarios):
+        a, b, col = scn.striking, scn.struck, scn.collision
+        beta = math.radians(col.angle)
+        qx, qy = first_contact_point(a.bow, beta)
+        P[i] = (*_planar(a), *_planar(b), beta, qx, qy, col.eccentricity * b.length - b.lcg, 0.5 * b.breadth,
+                col.speed, col.struck_speed, scn.struck.side.friction_coefficient)
+    mxa, mya, iza, mxb, myb, izb, beta, qx, qy, rbx, rby, v, vb, mu = P.T
+    c, s = np.cos(-beta), np.sin(-beta)
+    rax, ray = c * qx - s * qy, s * qx + c * qy
+    # W = R_A diag(1/mx, 1/my) R_Aᵀ + r⊥r⊥ᵀ/I_z (A) + diag(1/mx, 1/my) + r⊥r⊥ᵀ/I_z (B), r⊥ = (−r_y, r_x)
+    wxx = c * c / mxa + s * s / mya + ray * ray / iza + 1 / mxb + rby * rby / izb
+    wyy = s * s / mxa + c * c / mya + rax * rax / iza + 1 / myb + rbx * rbx / izb
+    wxy = c * s * (1 / mxa - 1 / mya) - ray * rax / iza - rby * rbx / izb
+    v0x, v0y = v * c - vb, v * s
+    det = wxx * wyy - wxy * wxy
+    # sticking: I = W⁻¹(v1 − v0), v1 = (0, −e·v0y)
+    dx, dy = -v0x, -restitution * v0y - v0y
+    itx = (wyy * dx - wxy * dy) / det
+    ity = (-wxy * dx + wxx * dy) / det
+    mu0 = np.abs(itx) / np.maximum(ity, 1e-300)
+    sgn = np.where(np.abs(itx) > 1e-12 * np.abs(ity), np.sign(itx), 0.0)
+    mue = np.minimum(mu, mu0)
+    # sliding: I = I_n (μ_e·sgn, 1), I_n = −(1 + e) v0y / (nᵀ W d)
+    ndx = mue * sgn
+    i_n = -(1 + restitution) * v0y / (wxy * ndx + wyy)
+    isx, isy = i_n * ndx, i_n
+    stick = mu >= mu0
+    ix, iy = np.where(stick, itx, isx), np.where(stick, ity, isy)
+    v1x, v1y = v0x + wxx * ix + wxy * iy, v0y + wxy * ix + wyy * iy
+    e = -0.5 * (ix * (v0x + v1x) + iy * (v0y + v1y))
+    return np.where(v0y < 0.0, e, 0.0)
+
+
 def decoupled_columns(scenarios) -> dict[str, np.ndarray]:
     """The decoupled columns of the energy table for a list of scenarios."""
-    z = [zhang(s) for s in scenarios]
-    return {"zhang_energy": np.array([r.energy for r in z]),
+    return {"zhang_energy": zhang_energy_batch(scenarios),
             "minorsky_energy": np.array([minorsky(s) for s in scenarios])}

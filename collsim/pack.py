@@ -194,9 +194,15 @@ def pack_batch(scenarios) -> Packed:
     index: dict[str, int] = {}
     ia, ib, cases = [], [], []
 
+    keys: dict[tuple, str] = {}
+
     def ship_row(ship, scn):
         nonlocal n_osc
-        k = ship_key(ship, scn)
+        sol = scn.solver
+        ident = (id(ship), id(scn.environment), sol.radiation, sol.sloshing, sol.hull_bending)
+        k = keys.get(ident)
+        if k is None:                       # equal ships are often the same (shared) object
+            k = keys[ident] = ship_key(ship, scn)
         if k not in index:
             osc = sloshing_oscillators(ship, scn)
             row = pack_ship(ship, scn, osc)

@@ -146,3 +146,14 @@ def test_run_plot_writes_non_empty_png_figures(tmp_path):
     for name in ("force_penetration", "time_histories", "energy_distribution", "penetration_path"):
         data = (tmp_path / f"{name}.png").read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
+
+
+def test_vectorised_zhang_equals_the_scalar_impulse_solution():
+    from collsim.decoupled import zhang_energy_batch
+
+    rng = np.random.default_rng(3)
+    scns = [scenario(**{"collision.angle": float(a), "collision.eccentricity": float(e),
+                        "struck.side.friction_coefficient": float(m), "collision.struck_speed": float(u)})
+            for a, e, m, u in zip(rng.uniform(10, 170, 40), rng.uniform(-0.35, 0.35, 40), rng.uniform(0, 1.5, 40),
+                                  rng.uniform(0, 0.2, 40))]
+    np.testing.assert_allclose(zhang_energy_batch(scns), [zhang(s).energy for s in scns], rtol=1e-10, atol=1e-14)

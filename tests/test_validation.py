@@ -108,3 +108,16 @@ def test_message_names_rule_value_and_allowed():
         scenario_from_dict(tomllib.loads(bad))
     msg = str(exc.value)
     assert msg.startswith("struck.side.friction_coefficient: must be >= 0 (got -0.1); allowed:")
+
+
+def test_editing_a_table_in_place_and_rebuilding_is_validated_again():
+    import tomllib
+
+    from collsim.errors import ScenarioError
+    from collsim.model import scenario_from_dict
+
+    d = tomllib.loads(TEXT)
+    scenario_from_dict(d)
+    d["striking"]["mass"] = -1.0                    # the same dict object, edited
+    with pytest.raises(ScenarioError, match="striking.mass"):
+        scenario_from_dict(d)

@@ -149,8 +149,10 @@ def energy_table(case_id, status, out, decoupled, meta) -> pa.Table:
 def penetration_table(case_id, status, out, path, meta) -> pa.Table:
     cols = [pa.array(np.asarray(case_id, dtype=np.int64)), pa.array(status_names(status), pa.string())]
     cols += [pa.array(out[:, slot]) for _, slot, _, _ in PENETRATION_COLUMNS]
-    cols += [pa.array([list(p[:, 0]) for p in path], pa.list_(pa.float64())),
-             pa.array([list(p[:, 1]) for p in path], pa.list_(pa.float64()))]
+    n, k = path.shape[0], path.shape[1]
+    offsets = pa.array(np.arange(0, (n + 1) * k, k, dtype=np.int32))
+    cols += [pa.ListArray.from_arrays(offsets, pa.array(np.ascontiguousarray(path[:, :, 0]).ravel())),
+             pa.ListArray.from_arrays(offsets, pa.array(np.ascontiguousarray(path[:, :, 1]).ravel()))]
     return pa.Table.from_arrays(cols, schema=penetration_schema().with_metadata(provenance(meta)))
 
 

@@ -25,7 +25,7 @@ from .complementary import (beam_energy, beam_rhs, max_wave_ratio, slosh_energie
 from .contact import VIRGIN, contact_eval
 from .hydro import drag_wrench, restoring_wrench
 from .integrator import N_STAGES, DP5_C, dp5_error_norm, dp5_solution, dp5_stage_state
-from .layout import (BEAM_P, BEAM_PD, GG_PHI_C, OUT_MAX_BEND, OUT_MAX_WAVE, SH_BEAM_L, SH_BEAM_ON,
+from .layout import (CD_ACTIVE, CD_VISITED, OUT_ACTIVE, OUT_COLUMNS, BEAM_P, BEAM_PD, GG_PHI_C, OUT_MAX_BEND, OUT_MAX_WAVE, SH_BEAM_L, SH_BEAM_ON,
                      SH_BEAM_X0, SH_LCG, SH_OSC_COUNT, STATUS_SLOSH_ROOF, TS_BEAM_P, TS_BEAM_PD, TS_BEND_DEFL,
                      TS_V_MID, TS_WAVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX, CD_MX, CD_NSUM,
                      CD_GRID_OUT, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VN, CP_ANGLE, CP_DRAG,
@@ -357,6 +357,8 @@ def simulate_case(sa, sb, cp, osc, out, path, ts):
     o_osc_b = N_STATE + 2 * int(sa[SH_OSC_COUNT])
     max_wave = 0.0
     max_bend = 0.0
+    n_columns = 0.0
+    n_active = 0.0
     rho = cp[CP_RHO]
     nuv = cp[CP_NU]
     drag_on = cp[CP_DRAG] > 0.5
@@ -391,6 +393,8 @@ def simulate_case(sa, sb, cp, osc, out, path, ts):
             drag_wrench(sa, y, ST_A, rho, nuv, held[HF_DRAG_A:HF_DRAG_A + 6])
             drag_wrench(sb, y, ST_B, rho, nuv, held[HF_DRAG_B:HF_DRAG_B + 6])
         in_contact = diag[CD_NSUM] > 0.0
+        n_columns += diag[CD_VISITED]
+        n_active += diag[CD_ACTIVE]
         if in_contact:
             if not started:
                 started = True
@@ -465,6 +469,8 @@ def simulate_case(sa, sb, cp, osc, out, path, ts):
     out[OUT_SLOSHING] = slosh_e
     out[OUT_BENDING] = bend_e
     out[OUT_MAX_WAVE] = max_wave
+    out[OUT_COLUMNS] = n_columns
+    out[OUT_ACTIVE] = n_active
     out[OUT_MAX_BEND] = max_bend
     if status == STATUS_OK and max_wave > 1.0:
         status = STATUS_SLOSH_ROOF

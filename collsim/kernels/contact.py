@@ -49,7 +49,7 @@ about B's COG, each in its own body frame.
 import math
 
 from ._jit import jit
-from .layout import (BEAM_P, BEAM_PD, GG_PHI_C, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX, CD_GRID_OUT,
+from .layout import (BEAM_P, BEAM_PD, GG_PHI_C, CD_VISITED, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX, CD_GRID_OUT,
                      CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VN, CP_MU,
                      CP_SIGMA, CP_SPRINGBACK, GG_D0, GG_DU, GG_DW, GG_E1, GG_E2, GG_N, GG_NU, GG_NW, GG_O,
                      GG_PLANE, GG_U0, GG_W0, GG_Z_DECK, GG_Z_KEEL, HF_CONTACT_A, HF_CONTACT_B, HF_FRICTION_A,
@@ -180,6 +180,7 @@ def contact_eval(y, sa, sb, cp, gg, grid, update, vreg, Rs, vec, held, diag):
     zmin = math.inf
     zmax = -math.inf
     grid_out = False
+    visited = 0
     disc0 = rho * rho + 4.0 * ncx * D0
     if ncx > 1e-12 and disc0 > 0.0:
         rstar = min((rho + math.sqrt(disc0)) / (2.0 * ncx), rrim)
@@ -230,6 +231,7 @@ def contact_eval(y, sa, sb, cp, gg, grid, update, vreg, Rs, vec, held, diag):
             j0 = max(j0, 0)
             i1 = min(i1, nu)
             j1 = min(j1, nw)
+        visited = max(i1 - i0, 0) * max(j1 - j0, 0)
         alpha = c * (dA[1] * dA[1] * ia2 + dA[2] * dA[2] * ib2)
         h11 = 2.0 * c * ia2                      # Hessian of g: diag(0, 2c/a², 2c/b²)
         h22 = 2.0 * c * ib2
@@ -406,6 +408,7 @@ def contact_eval(y, sa, sb, cp, gg, grid, update, vreg, Rs, vec, held, diag):
     diag[CD_OVERRUN] = 1.0 if overrun else 0.0
     diag[CD_GRID_OUT] = 1.0 if grid_out else 0.0
     diag[CD_ACTIVE] = active
+    diag[CD_VISITED] = visited
     diag[CD_DX_MIN] = xmin
     diag[CD_DX_MAX] = xmax
     diag[CD_DZ_MIN] = zmin

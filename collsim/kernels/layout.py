@@ -165,6 +165,7 @@ CD_DZ_MIN = _s.take()
 CD_DZ_MAX = _s.take()
 CD_VN = _s.take()           # normal approach speed of the deepest bulb point [m/s] (+ = inwards)
 CD_QX = _s.take(3)          # deepest bulb point, A body frame [m]
+CD_VISITED = _s.take()      # columns visited (bounding box of the immersed cap)
 N_DIAG = _s.n
 
 # ---------------------------------------------------------------- contact grid geometry
@@ -222,6 +223,8 @@ OUT_TS_ROWS = _s.take()     # rows written to the time series
 OUT_MAX_BALANCE = _s.take() # max |balance residual| over the run (relative)
 OUT_MAX_WAVE = _s.take()    # max sloshing wall elevation / tank freeboard (> 1: reaches the roof)
 OUT_MAX_BEND = _s.take()    # max |bending deflection| at the contact point [m]
+OUT_COLUMNS = _s.take()     # contact columns visited over the run (work counter for benchmarks)
+OUT_ACTIVE = _s.take()      # contact elements that carried traction, summed over the steps
 N_OUT = _s.n
 
 PATH_N = 64                 # points of the resampled penetration path

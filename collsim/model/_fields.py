@@ -151,15 +151,21 @@ def from_mapping(cls, data: Any, key: str, nested: dict[str, Callable] | None = 
     return cls(key=key, **kwargs)
 
 
+_FIELD_NAMES: dict[type, tuple[str, ...]] = {}
+
+
+def _names(cls) -> tuple[str, ...]:
+    names = _FIELD_NAMES.get(cls)
+    if names is None:
+        names = _FIELD_NAMES[cls] = tuple(f.name for f in dataclasses.fields(cls) if f.metadata.get("kind") != "key")
+    return names
+
+
 def to_mapping(obj) -> Any:
     """Canonical plain-data form of a model object (used for hashing and provenance)."""
-    if dataclasses.is_dataclass(obj):
-        out = {}
-        for f in dataclasses.fields(obj):
-            if f.metadata.get("kind") == "key":
-                continue
-            out[f.name] = to_mapping(getattr(obj, f.name))
-        return out
+    cls = type(obj)
+    if cls in _FIELD_NAMES or dataclasses.is_dataclass(obj):
+        return {name: to_mapping(getattr(obj, name)) for name in _names(cls)}
     if isinstance(obj, (list, tuple)):
         return [to_mapping(x) for x in obj]
     return obj

@@ -5,7 +5,6 @@ frozen :class:`Scenario`.  Errors name the key path, the rule, the value and wha
 """
 from __future__ import annotations
 
-import copy
 import dataclasses
 import hashlib
 import json
@@ -172,12 +171,49 @@ class Scenario:
     @property
     def hash(self) -> str:
         """sha256 of the canonical JSON form, first 16 hex digits: identifies the inputs."""
-        blob = json.dumps(self.to_dict(), sort_keys=True, separators=(",", ":"))
+        parts = []
+        for name in ("collision", "environment", "format", "name", "solver", "striking", "struck"):
+            parts.append(f'"{name}":' + _canonical_json(getattr(self, name)))
+        blob = "{" + ",".join(parts) + "}"
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
     def replace(self, **overrides: Any) -> "Scenario":
         """A new validated scenario with dotted keys overridden, e.g. ``{"collision.angle": 60}``."""
         return scenario_from_dict(apply_overrides(self.to_dict(), overrides))
+
+
+_JSON_CACHE: dict[int, tuple[Any, str]] = {}
+
+
+def _canonical_json(obj) -> str:
+    """json.dumps(to_mapping(obj), sort_keys=True, separators=(",", ":")), cached for the shared
+    (memoised, frozen) sub-objects of many scenarios."""
+    hit = _JSON_CACHE.get(id(obj))
+    if hit is not None and hit[0] is obj:
+        return hit[1]
+    text = json.dumps(to_mapping(obj), sort_keys=True, separators=(",", ":"))
+    if dataclasses.is_dataclass(obj) and len(_JSON_CACHE) < 8192:
+        _JSON_CACHE[id(obj)] = (obj, text)
+    return text
+
+
+def _memo(build):
+    """Share validated sub-objects between scenarios built from equal tables (they are frozen): a
+    sweep that varies the collision builds each ship once, not once per case."""
+    cache: dict[tuple, Any] = {}
+
+    def cached(value, key):
+        try:
+            k = (key, json.dumps(value, sort_keys=True, allow_nan=True))
+        except (TypeError, ValueError):
+            return build(value, key)
+        obj = cache.get(k)
+        if obj is None:
+            obj = build(value, key)
+            if len(cache) < 4096:
+                cache[k] = obj
+        return obj
+    return cached
 
 
 def _ship_builder(kind: str):
@@ -187,19 +223,30 @@ def _ship_builder(kind: str):
                   "side": lambda v, k: from_mapping(Side, v, k),
                   "hull_girder": lambda v, k: from_mapping(HullGirder, v, k)}
         return from_mapping(Ship, value, key, nested)
-    return build
+    return _memo(build)
 
 
 _NESTED = {
-    "environment": lambda v, k: from_mapping(Environment, v, k),
+    "environment": _memo(lambda v, k: from_mapping(Environment, v, k)),
     "striking": _ship_builder("striking"),
     "struck": _ship_builder("struck"),
     "collision": lambda v, k: from_mapping(Collision, v, k),
-    "solver": lambda v, k: from_mapping(Solver, v, k),
+    "solver": _memo(lambda v, k: from_mapping(Solver, v, k)),
 }
 
 
+def _has_none(d: Any) -> bool:
+    if isinstance(d, dict):
+        return any(v is None or _has_none(v) for v in d.values())
+    if isinstance(d, list):
+        return any(v is None or _has_none(v) for v in d)
+    return False
+
+
 def _strip_none(d: Any) -> Any:
+    """Drop None values (keys left at their defaults); returns the same object when there is none."""
+    if not _has_none(d):
+        return d
     if isinstance(d, dict):
         return {k: _strip_none(v) for k, v in d.items() if v is not None}
     if isinstance(d, list):
@@ -216,15 +263,26 @@ def scenario_from_dict(data: dict) -> Scenario:
 
 
 def apply_overrides(data: dict, overrides: dict[str, Any]) -> dict:
-    """Set dotted keys (``"striking.tanks.0.filling"``) in a copy of a scenario mapping."""
-    data = copy.deepcopy(data)
+    """Set dotted keys (``"striking.tanks.0.filling"``) in a copy of a scenario mapping.
+
+    Only the tables on the overridden paths are copied (the rest is shared with ``data``, which is
+    never modified); a missing table on the path is created."""
+    data = dict(data)
     for dotted, value in overrides.items():
         parts = dotted.split(".")
         node = data
         for i, part in enumerate(parts[:-1]):
-            nxt = node[int(part)] if isinstance(node, list) and part.isdigit() else (
-                node.get(part) if isinstance(node, dict) else None)
-            if nxt is None:
+            if isinstance(node, list) and part.isdigit() and int(part) < len(node):
+                nxt = node[int(part)]
+                nxt = dict(nxt) if isinstance(nxt, dict) else list(nxt) if isinstance(nxt, list) else nxt
+                node[int(part)] = nxt
+            elif isinstance(node, dict):
+                nxt = node.get(part, {})
+                nxt = dict(nxt) if isinstance(nxt, dict) else list(nxt) if isinstance(nxt, list) else nxt
+                node[part] = nxt
+            else:
+                nxt = None
+            if not isinstance(nxt, (dict, list)):
                 raise ScenarioError(dotted, "no such key in the scenario", value,
                                     "a dotted path to an existing table or value")
             node = nxt

@@ -1,0 +1,1 @@
+"""collsim benchmarks: ``python -m benchmarks [--quick] [--json PATH]``."""

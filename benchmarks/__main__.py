@@ -1,0 +1,268 @@
+"""collsim benchmarks: throughput, scaling and convergence, with a reference in the same run.
+
+    python -m benchmarks             full run (a few minutes on 2 cores)
+    python -m benchmarks --quick     the CI smoke run (well under a minute once compiled)
+    python -m benchmarks --json out.json
+
+Every figure is the median of several repeats; speed is reported, never asserted.  The reference is
+``benchmarks/reference.py`` (scipy RK45 + NumPy, the same physics and scheme), checked against the
+kernel in the same run.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+import collsim  # noqa: E402
+from collsim.kernels import layout as L  # noqa: E402
+from collsim.pack import pack_batch  # noqa: E402
+from collsim.runner import run_chunk  # noqa: E402
+
+from benchmarks.reference import ReferenceCase  # noqa: E402
+
+BASE = ROOT / "scenarios" / "model_scale_oblique_60.toml"
+WET = ROOT / "scenarios" / "model_scale_wet.toml"
+
+
+def machine() -> dict:
+    cpu = ""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {"cpu": cpu or platform.processor(), "cores": os.cpu_count(), "numba_threads": numba.config.NUMBA_NUM_THREADS,
+            "python": platform.python_version(), "numba": numba.__version__, "numpy": np.__version__,
+            "platform": platform.platform()}
+
+
+def median_time(fn, repeats: int) -> float:
+    ts = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t)
+    return statistics.median(ts)
+
+
+def cases(scn, n, **over):
+    """n distinct cases around a scenario: the angle spread over ±10° (different paths, same cost class)."""
+    base = scn.replace(**over) if over else scn
+    return [base.replace(**{"collision.angle": base.collision.angle - 10 + 20 * (i % 97) / 96}) for i in range(n)]
+
+
+def kernel_time(scns, threads, repeats):
+    p = pack_batch(scns)
+    old = numba.get_num_threads()
+    numba.set_num_threads(threads)
+    try:
+        run_chunk(p.ship_table, p.ship_a[:1], p.ship_b[:1], p.case_table[:1], p.osc_table)
+        t = median_time(lambda: run_chunk(p.ship_table, p.ship_a, p.ship_b, p.case_table, p.osc_table), repeats)
+    finally:
+        numba.set_num_threads(old)
+    return t
+
+
+def flop_rate() -> float:
+    """Achievable scalar double-precision flop rate of one core (a compiled loop of independent
+    multiply-adds, the kernel's kind of arithmetic) [flop/s]."""
+    @numba.njit(fastmath=False)
+    def fma_loop(n):
+        a0 = a1 = a2 = a3 = a4 = a5 = a6 = a7 = 1.0
+        for _ in range(n):
+            a0 = a0 * 0.999999 + 1e-7
+            a1 = a1 * 0.999998 + 2e-7
+            a2 = a2 * 0.999997 + 3e-7
+            a3 = a3 * 0.999996 + 4e-7
+            a4 = a4 * 0.999995 + 5e-7
+            a5 = a5 * 0.999994 + 6e-7
+            a6 = a6 * 0.999993 + 7e-7
+            a7 = a7 * 0.999992 + 8e-7
+        return a0 + a1 + a2 + a3 + a4 + a5 + a6 + a7
+
+    fma_loop(10)
+    n = 20_000_000
+    t = median_time(lambda: fma_loop(n), 3)
+    return 16 * n / t
+
+
+#: floating-point operations per unit of work, counted from the kernel source (adds, multiplies,
+#: divisions and square roots count one each): a visited column up to its quadratic solve, an element
+#: that carries traction (normal, friction, coverage, advancing fraction, moments), one right-hand side
+#: of the coupled rigid-body system (7 per step)
+FLOP_COLUMN, FLOP_ELEMENT, FLOP_RHS = 45, 260, 520
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m benchmarks", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="small sizes and few repeats (CI smoke run)")
+    ap.add_argument("--json", type=Path, help="also write the results as JSON")
+    args = ap.parse_args(argv)
+    q = args.quick
+    reps = 3 if q else 5
+    res: dict = {"machine": machine(), "quick": q}
+    scn = collsim.load_scenario(BASE)
+    cores = numba.config.NUMBA_NUM_THREADS
+    print(f"collsim {collsim.__version__} benchmarks on {res['machine']['cpu']} ({cores} cores), "
+          f"{'quick' if q else 'full'} run, medians of {reps}")
+    print(f"default case: {BASE.name}, radiation '{scn.solver.radiation}' (memory radiation is not available yet), "
+          f"friction, drag, restoring, {scn.solver.contact_elements} contact elements, dt = {scn.time_step:.4g} s")
+
+    # --- compile and first call
+    t = time.perf_counter()
+    first = collsim.simulate(scn, timeseries=False)
+    res["first_call_s"] = time.perf_counter() - t
+    if not q:
+        with tempfile.TemporaryDirectory() as cache:
+            env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+            code = ("import time, collsim; t = time.perf_counter(); "
+                    f"collsim.simulate(collsim.load_scenario({str(BASE)!r}), timeseries=False); "
+                    "print(time.perf_counter() - t)")
+            out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+            res["cold_compile_s"] = float(out.stdout.strip().splitlines()[-1])
+    print(f"\nfirst call in this process {res['first_call_s']:.2f} s (cache load + run)"
+          + (f"; cold compile of the single-case kernel {res['cold_compile_s']:.1f} s" if not q else ""))
+
+    # --- throughput and reference
+    n = 256 if q else 2048
+    batch = cases(scn, n)
+    t_all = kernel_time(batch, cores, reps)
+    t_one = kernel_time(batch, 1, reps)
+    ref_scns = batch[: (2 if q else 5)]
+    for s in ref_scns[:1]:
+        r = ReferenceCase(s).run()
+        k = collsim.simulate(s, timeseries=False)
+        res["reference_agreement"] = {"deformation_energy_rel": r["deformation_energy"] / k.energy.deformation_energy[0] - 1,
+                                      "max_penetration_rel": r["max_penetration"] / k.penetration.max_penetration[0] - 1}
+    t_ref = statistics.median(median_time(lambda s=s: ReferenceCase(s).run(), 1) for s in ref_scns)
+    res["throughput"] = {"cases": n, "all_cores_cases_per_s": n / t_all, "one_core_cases_per_s": n / t_one,
+                         "reference_cases_per_s": 1 / t_ref, "speedup_one_core_vs_reference": t_ref / (t_one / n),
+                         "parallel_speedup": t_one / t_all}
+    tp = res["throughput"]
+    print(f"\n{'throughput':40}{'cases/s':>12}")
+    print(f"{'kernel, all ' + str(cores) + ' cores':40}{tp['all_cores_cases_per_s']:12.1f}   (target >= 200)")
+    print(f"{'kernel, one core':40}{tp['one_core_cases_per_s']:12.1f}")
+    print(f"{'reference (scipy RK45 + NumPy), one core':40}{tp['reference_cases_per_s']:12.2f}")
+    print(f"{'kernel / reference, one core':40}{tp['speedup_one_core_vs_reference']:11.0f}×   (target >= 50×)")
+    print(f"{'parallel speed-up':40}{tp['parallel_speedup']:11.2f}×")
+    ag = res["reference_agreement"]
+    print(f"reference vs kernel: deformation energy {ag['deformation_energy_rel']:+.1e}, max penetration "
+          f"{ag['max_penetration_rel']:+.1e} (relative)")
+
+    # --- the kernel against the machine's own limit
+    p = pack_batch(batch)
+    out, status, path = run_chunk(p.ship_table, p.ship_a, p.ship_b, p.case_table, p.osc_table)
+    flops = (FLOP_COLUMN * out[:, L.OUT_COLUMNS].sum() + FLOP_ELEMENT * out[:, L.OUT_ACTIVE].sum()
+             + 7 * FLOP_RHS * out[:, L.OUT_N_STEPS].sum()) / n
+    rate = flop_rate()
+    limit = flops / (rate * cores)
+    res["limit"] = {"flop_per_case": flops, "flop_rate_per_core": rate, "limit_s_per_case_all_cores": limit,
+                    "measured_over_limit": (t_all / n) / limit,
+                    "columns_per_case": out[:, L.OUT_COLUMNS].mean(), "active_per_case": out[:, L.OUT_ACTIVE].mean(),
+                    "steps_per_case": out[:, L.OUT_N_STEPS].mean()}
+    lm = res["limit"]
+    print(f"\nwork per case: {lm['steps_per_case']:.0f} steps, {lm['columns_per_case']:.0f} columns visited, "
+          f"{lm['active_per_case']:.0f} loaded elements → {flops / 1e6:.2f} Mflop; machine {rate / 1e9:.2f} Gflop/s "
+          f"per core → limit {limit * 1e6:.0f} µs/case on {cores} cores; measured {t_all / n * 1e6:.0f} µs: "
+          f"{lm['measured_over_limit']:.1f}× the limit (target <= 5×)")
+
+    # --- scaling
+    sizes = [16, 64, 256] if q else [16, 64, 256, 1024, 4096]
+    res["scaling_cases"] = {}
+    print(f"\n{'cases':>8}{'µs/case':>12}")
+    for m in sizes:
+        tm = kernel_time(cases(scn, m), cores, reps)
+        res["scaling_cases"][m] = tm / m
+        print(f"{m:8d}{tm / m * 1e6:12.1f}")
+    ns = 64 if q else 256
+    for key, label, values, fmt in (
+            ("solver.contact_elements", "contact elements", [24, 48, 96], "{:.0f}"),
+            ("solver.time_step", "time step [s]", [scn.time_step, scn.time_step / 2, scn.time_step / 4], "{:.3g}")):
+        res[f"scaling_{label}"] = {}
+        print(f"\n{label:>16}{'µs/case':>12}")
+        for v in values:
+            tm = kernel_time(cases(scn, ns, **{key: v}), cores, reps)
+            res[f"scaling_{label}"][fmt.format(v)] = tm / ns
+            print(f"{fmt.format(v):>16}{tm / ns * 1e6:12.1f}")
+    wet = collsim.load_scenario(WET)
+    res["scaling_tanks"] = {}
+    print(f"\n{'tanks':>16}{'µs/case':>12}")
+    for k in (0, 1, 2, 4):
+        d = wet.to_dict()
+        tanks = [{"center": [-0.75 + 0.5 * i, 0.0, 0.06], "size": [0.4, 0.2, 0.1], "filling": 0.5} for i in range(k)]
+        d["striking"]["tanks"] = tanks
+        from collsim.model import scenario_from_dict
+
+        tm = kernel_time(cases(scenario_from_dict(d), ns), cores, reps)
+        res["scaling_tanks"][k] = tm / ns
+        print(f"{k:>16}{tm / ns * 1e6:12.1f}")
+
+    # --- sweep end-to-end vs kernel only
+    ncase = 256 if q else 2048
+    with tempfile.TemporaryDirectory() as tmp:
+        sweep = Path(tmp) / "sweep.toml"
+        sweep.write_text(f'format = 1\nbase = "{BASE}"\n[sweep]\nmethod = "grid"\nchunk_size = {ncase // 4}\n'
+                         f'[sweep.parameters]\n"collision.angle" = {{ start = 50.0, stop = 70.0, num = {ncase} }}\n')
+        sw = collsim.load_sweep(sweep)
+        from collsim.design import plan
+
+        scns = plan(sw).scenarios
+        t_kernel = kernel_time(scns, cores, reps)
+        runs = []
+        for r in range(reps):
+            t = time.perf_counter()
+            collsim.sweep(sw, Path(tmp) / f"out{r}", progress=False)
+            runs.append(time.perf_counter() - t)
+        t_sweep = statistics.median(runs)
+        t0 = time.perf_counter()
+        collsim.sweep(sw, Path(tmp) / "dask", executor="dask", workers=2, progress=False)
+        t_dask = time.perf_counter() - t0
+        same = collsim.read_results(Path(tmp) / "dask").equals(collsim.read_results(Path(tmp) / "out0"))
+    res["sweep"] = {"cases": ncase, "kernel_s": t_kernel, "sweep_s": t_sweep, "io_overhead": t_sweep / t_kernel - 1,
+                    "dask_local_2_workers_s": t_dask, "dask_same_dataset": bool(same)}
+    sw_ = res["sweep"]
+    print(f"\nsweep of {ncase} cases: kernel only {t_kernel:.3f} s, end-to-end with validation, packing and Parquet "
+          f"{t_sweep:.3f} s: overhead {100 * sw_['io_overhead']:.0f} % (target < 10 %)")
+    print(f"Dask, local cluster of 2 workers (start-up included): {t_dask:.2f} s vs local {t_sweep:.2f} s; "
+          f"same dataset: {same}")
+
+    # --- convergence
+    res["convergence"] = {"time_step": {}, "contact_elements": {}}
+    print(f"\n{'convergence (' + BASE.stem + ')':40}{'E_def [J]':>12}{'δ_max [mm]':>12}")
+    for f_ in ((1, 2, 4) if q else (1, 2, 4, 8)):
+        r = collsim.simulate(scn.replace(**{"solver.time_step": scn.time_step / f_}), timeseries=False)
+        e, d = r.energy.deformation_energy[0], r.penetration.max_penetration[0]
+        res["convergence"]["time_step"][f"dt/{f_}"] = [e, d]
+        print(f"{'time step dt/' + str(f_):40}{e:12.5f}{d * 1e3:12.3f}")
+    for el in ((24, 48, 96) if q else (24, 48, 96, 192)):
+        r = collsim.simulate(scn.replace(**{"solver.contact_elements": el}), timeseries=False)
+        e, d = r.energy.deformation_energy[0], r.penetration.max_penetration[0]
+        res["convergence"]["contact_elements"][el] = [e, d]
+        print(f"{str(el) + ' contact elements':40}{e:12.5f}{d * 1e3:12.3f}")
+    assert first.status == "ok"
+    if args.json:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps(res, indent=1, default=float))
+        print(f"\nwrote {args.json}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

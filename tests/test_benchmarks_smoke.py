@@ -1,0 +1,20 @@
+"""The quick benchmark runs end to end (a smoke test: speed is reported by it, never asserted here)."""
+import json
+import subprocess
+import sys
+
+from helpers import ROOT
+
+
+def test_quick_benchmark_runs_and_reports(tmp_path):
+    out = tmp_path / "bench.json"
+    res = subprocess.run([sys.executable, "-m", "benchmarks", "--quick", "--json", str(out)], cwd=ROOT,
+                         capture_output=True, text=True, timeout=900)
+    assert res.returncode == 0, res.stdout + res.stderr
+    data = json.loads(out.read_text())
+    for key in ("machine", "throughput", "limit", "scaling_cases", "sweep", "convergence", "reference_agreement"):
+        assert key in data
+    # the reference is an implementation of the same physics: it must agree with the kernel
+    assert abs(data["reference_agreement"]["deformation_energy_rel"]) < 0.01
+    assert data["sweep"]["dask_same_dataset"] is True
+    print(res.stdout)
