@@ -1,0 +1,107 @@
+"""Building blocks of the frequency-dependent radiation model (issue 3, in progress): Lewis sections,
+the retardation transform, the Ogilvie relation, and the kernel's memory term (state space and
+direct convolution) against the analytic pair of the issue."""
+import math
+
+import numba
+import numpy as np
+import pytest
+
+from collsim.hydro.lewis import heave_added_mass_infinite, is_conformal, lewis_coefficients, lewis_section
+from collsim.hydro.retardation import ogilvie_added_mass, ogilvie_error, retardation
+from collsim.kernels.integrator import N_STAGES, dp5_solution, dp5_stage_state
+from collsim.kernels.radiation import convolution, ss_output, ss_rhs
+
+K0, ALPHA, C = 1e6, 0.3, 0.8
+W0 = math.sqrt(C * C + ALPHA * ALPHA)
+
+
+def k_exact(t):
+    return K0 * np.exp(-ALPHA * t) * (np.cos(C * t) - ALPHA / C * np.sin(C * t))
+
+
+def b_exact(w):
+    return K0 * 2 * ALPHA * w ** 2 / ((W0 ** 2 - w ** 2) ** 2 + 4 * ALPHA ** 2 * w ** 2)
+
+
+def test_lewis_closed_form_oracle():
+    a1, a3 = lewis_coefficients(1.25, 0.95)              # B/T = 2.5, σ = 0.95
+    assert a1 == pytest.approx(0.09945, abs=5e-6)
+    assert a3 == pytest.approx(-0.10494, abs=5e-6)
+    sec = lewis_section(2.5, 1.0, 0.95)
+    assert not sec.clamped
+    assert sec.half_breadth == pytest.approx(1.25) and sec.draught == pytest.approx(1.0)
+    # the contour's area coefficient equals σ (shoelace over the half-section and its waterline)
+    y, z = sec.contour(20001).T
+    area = 2 * abs(np.trapezoid(y, z))
+    assert area / (2.5 * 1.0) == pytest.approx(0.95, rel=1e-6)
+
+
+def test_lewis_semicircle_and_clamping():
+    sec = lewis_section(2.0, 1.0, math.pi / 4)           # semicircle of radius 1
+    assert sec.a1 == pytest.approx(0.0, abs=1e-12) and sec.a3 == pytest.approx(0.0, abs=1e-12)
+    assert heave_added_mass_infinite(sec, 1.0) == pytest.approx(math.pi / 2)
+    # near-rectangles are conformal Lewis forms; very fine (low-σ) sections are not, and are clamped
+    assert not lewis_section(4.0, 1.0, 0.98).clamped
+    assert not is_conformal(*lewis_coefficients(2.0, 0.40))
+    thin = lewis_section(4.0, 1.0, 0.40)
+    assert thin.clamped and thin.sigma > 0.40 and is_conformal(thin.a1, thin.a3)
+    assert thin.half_breadth == pytest.approx(2.0) and thin.draught == pytest.approx(1.0)
+
+
+def test_retardation_transform_reproduces_the_analytic_pair():
+    w = np.linspace(0.0, 80.0, 8001)
+    k = retardation(w, b_exact(w), [1.0, 2.0])
+    assert k[0] == pytest.approx(3.168466e5, rel=5e-5)
+    assert k[1] == pytest.approx(-2.217416e5, rel=1e-4)
+    np.testing.assert_allclose(k, k_exact(np.array([1.0, 2.0])), rtol=1e-4)
+
+
+def test_ogilvie_relation_is_consistent_for_the_analytic_pair():
+    w = np.linspace(0.0, 40.0, 2001)
+    t = np.linspace(0.0, 40.0, 4001)
+    om = np.linspace(0.2, 6.0, 30)
+    kiw = K0 * 1j * om / (W0 ** 2 - om ** 2 + 2j * ALPHA * om)     # K̂(iω) = B + iω(A − A∞)
+    a_minus_ainf = kiw.imag / om
+    np.testing.assert_allclose(kiw.real, b_exact(om), rtol=1e-12)
+    a_o = ogilvie_added_mass(om, retardation(w, b_exact(w), t), t, 0.0)
+    assert np.max(np.abs(a_o - a_minus_ainf)) / np.max(np.abs(a_minus_ainf)) < 2e-3
+    wt = np.linspace(0.05, 40.0, 800)                    # a table as a hydrodynamic solver would give
+    kiw_t = K0 * 1j * wt / (W0 ** 2 - wt ** 2 + 2j * ALPHA * wt)
+    assert ogilvie_error(wt, kiw_t.imag / wt, kiw_t.real, 0.0, t) < 0.01       # the stated tolerance: 1 %
+
+
+@numba.njit
+def _step_response_state_space(h, n):
+    # K̂(s) = k0 s/(s² + 2αs + ω0²): x1' = x2, x2' = −ω0² x1 − 2α x2 + v, μ = k0 x2
+    a = np.array([[0.0, 1.0], [-(0.8 ** 2 + 0.3 ** 2), -2 * 0.3]])
+    b = np.array([0.0, 1.0])
+    c = np.array([0.0, 1e6])
+    x = np.zeros(2)
+    K = np.zeros((N_STAGES, 2))
+    tmp = np.zeros(2)
+    new = np.zeros(2)
+    for _ in range(n):
+        for s in range(6):
+            if s == 0:
+                tmp[:] = x
+            else:
+                dp5_stage_state(x, K, s, h, tmp)
+            ss_rhs(a, b, tmp, 1.0, K[s])                # unit velocity step
+        dp5_solution(x, K, h, new)
+        x[:] = new
+    return ss_output(c, x)
+
+
+def test_memory_force_after_a_unit_velocity_step():
+    expected = K0 / C * math.exp(-ALPHA) * math.sin(C)   # (k0/c) e^(−αt) sin ct at t = 1
+    assert expected == pytest.approx(6.642881e5, rel=1e-6)
+    assert _step_response_state_space(1e-3, 1000) == pytest.approx(expected, rel=1e-9)
+    dt = 1e-3
+    n = 1000
+    k_tab = k_exact(np.arange(n + 1) * dt)
+    assert convolution(k_tab, np.ones(n + 1), n, dt) == pytest.approx(expected, rel=1e-6)
+    # the convolution of a tabulated K from the transform (the reference mode's input)
+    w = np.linspace(0.0, 40.0, 2001)
+    k_tf = retardation(w, b_exact(w), np.arange(n + 1) * dt)
+    assert convolution(k_tf, np.ones(n + 1), n, dt) == pytest.approx(expected, rel=5e-4)
