@@ -1,0 +1,188 @@
+"""2-D radiation coefficients of a symmetric ship section: a close-fit panel method with the
+free-surface Green function (Frank 1967), for sway, heave, roll and the sway–roll coupling.
+
+Coordinates of the section plane: x to the side, y up, the calm free surface y = 0, fluid below.
+Time dependence Re{φ·e^{iωt}}, ν = ω²/g, free-surface condition φ_y = ν φ on y = 0.  The wave
+source (a unit source at ζ = (ξ, η) radiating outgoing waves)::
+
+    G = ln r − ln r₁ − 2 PV∫0^∞ e^{kY} cos(kX)/(k − ν) dk + 2πi e^{νY} cos(νX)
+      = ln r − ln r₁ − 2 Re[e^{νZ} E1(νZ)] + 2π e^{νY} sin(ν|X|) + 2πi e^{νY} cos(νX)
+
+with X = x − ξ, Y = y + η, Z = Y + iX, r = |z − ζ|, r₁ = |z − ζ̄| (the closed form of the principal
+value checked against quadrature in the tests).  ν → ∞ gives ln r − ln r₁ (φ = 0 on the free
+surface: the infinite-frequency limit, solved with that Green function directly).
+
+Flat panels of constant source strength on the right half of the wetted contour (the left half by
+symmetry: heave symmetric, sway and roll antisymmetric); ln r and ln r₁ and their normal derivatives
+integrated in closed form, the smooth remainder −2Re[e^{νZ}E1(νZ) + ln(νZ)] and the wave terms by
+8-point Gauss quadrature; collocation at panel midpoints, the fluid-side limit of the source
+layer's normal derivative being π σ.  Forces on the section per unit length for unit velocity
+amplitude: −(iω a + b) = ρ iω ∫ φ n ds, roll about the point O on the centreline at the waterline.
+
+Irregular frequencies (eigenvalues of the interior Dirichlet problem) make every such method
+wrong near them; the coefficients are computed below 0.9 × the first one of a rectangle of the
+section's breadth and draught and extended beyond by the documented high-frequency model of
+``collsim.hydro.strip``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.special import exp1
+
+GX, GW = np.polynomial.legendre.leggauss(8)
+
+
+@dataclass(frozen=True)
+class Panels:
+    a: np.ndarray        # (N, 2) start points
+    b: np.ndarray        # (N, 2) end points
+    mid: np.ndarray      # (N, 2) collocation points
+    normal: np.ndarray   # (N, 2) unit normal out of the body (into the fluid)
+    length: np.ndarray   # (N,)
+
+
+def panels_from_contour(points: np.ndarray) -> Panels:
+    """Panels from a half contour ordered from the keel (x = 0) to the waterline (y = 0)."""
+    p = np.asarray(points, dtype=float)
+    a, b = p[:-1], p[1:]
+    d = b - a
+    ln = np.hypot(d[:, 0], d[:, 1])
+    t = d / ln[:, None]
+    n = np.column_stack([t[:, 1], -t[:, 0]])         # rotate the tangent by −90°: out of the body
+    return Panels(a=a, b=b, mid=0.5 * (a + b), normal=n, length=ln)
+
+
+def _log_panel(px, py, ax, ay, bx, by):
+    """∫ ln|P − Q| ds over the straight panel A→B and its gradient with respect to P (closed form).
+    Arrays broadcast: P (M, 1), panels (1, N)."""
+    dx, dy = bx - ax, by - ay
+    L = np.hypot(dx, dy)
+    tx, ty = dx / L, dy / L
+    rx, ry = px - ax, py - ay
+    xi = rx * tx + ry * ty                     # along the panel from A
+    eta = -rx * ty + ry * tx                   # normal offset (left of A→B positive)
+    u0, u1 = -xi, L - xi
+    r0 = u0 * u0 + eta * eta
+    r1 = u1 * u1 + eta * eta
+    with np.errstate(divide="ignore", invalid="ignore"):
+        l0 = np.where(r0 > 0, 0.5 * np.log(r0), 0.0)
+        l1 = np.where(r1 > 0, 0.5 * np.log(r1), 0.0)
+        th = np.arctan2(eta * (u1 - u0), eta * eta + u0 * u1)     # angle subtended, signed by η
+    val = (u1 * l1 - u1) - (u0 * l0 - u0) + eta * th
+    # gradient: ∂/∂ξ = l0 − l1 ... in panel coordinates, then rotate back
+    g_xi = l0 - l1
+    g_eta = th
+    gx = g_xi * tx - g_eta * ty
+    gy = g_xi * ty + g_eta * tx
+    return val, gx, gy
+
+
+def _influence(pan: Panels, nu: float | None, parity: int):
+    """Matrices Φ (potential at collocation points per unit σ) and D (normal derivative), including
+    the mirror panels with sign ``parity`` (+1 symmetric, −1 antisymmetric).  ``nu`` None: ν = ∞."""
+    px, py = pan.mid[:, 0][:, None], pan.mid[:, 1][:, None]
+    nx, ny = pan.normal[:, 0][:, None], pan.normal[:, 1][:, None]
+    phi = np.zeros((len(pan.length), len(pan.length)), dtype=complex)
+    dn = np.zeros_like(phi)
+    for sgn, mirror in ((1.0, False), (float(parity), True)):
+        ax, ay, bx, by = pan.a[:, 0], pan.a[:, 1], pan.b[:, 0], pan.b[:, 1]
+        if mirror:
+            ax, bx = -ax, -bx
+        ax, ay, bx, by = ax[None, :], ay[None, :], bx[None, :], by[None, :]
+        v, gx, gy = _log_panel(px, py, ax, ay, bx, by)                  # ln r
+        if not mirror:
+            # on its own panel the fluid-side limit of ∇∫ln r ds is π·n (the source layer's jump)
+            idx = np.arange(len(pan.length))
+            gx[idx, idx] = math.pi * pan.normal[:, 0]
+            gy[idx, idx] = math.pi * pan.normal[:, 1]
+        vi, gxi, gyi = _log_panel(px, py, ax, -ay, bx, -by)             # ln r₁ (image panel)
+        if nu is None:
+            p_ = v - vi
+            dgx, dgy = gx - gxi, gy - gyi
+        else:
+            L = np.hypot(bx - ax, by - ay)
+            p_ = v + vi + 2.0 * math.log(nu) * L
+            dgx, dgy = gx + gxi, gy + gyi
+            for xg, wg in zip(GX, GW):
+                s = 0.5 * (xg + 1.0)
+                qx, qy = ax + s * (bx - ax), ay + s * (by - ay)
+                X, Y = px - qx, py + qy
+                Z = Y + 1j * X
+                w = nu * Z
+                ew = np.exp(w) * exp1(w)
+                # remainder −2Re[e^{w}E1(w) + ln w] and the wave terms 2π e^{νY}(sin ν|X| + i cos νX)
+                rem = -2.0 * (ew + np.log(w)).real
+                wave = 2.0 * math.pi * np.exp(nu * Y) * (np.sin(nu * np.abs(X)) + 1j * np.cos(nu * X))
+                # derivatives: d/dZ[e^{νZ}E1(νZ) + ln(νZ)] = ν e^{νZ}E1(νZ); ∂Z/∂y = 1, ∂Z/∂x = i
+                dF = nu * ew
+                drem_dy = -2.0 * dF.real
+                drem_dx = 2.0 * dF.imag
+                ey = np.exp(nu * Y)
+                dwave_dy = nu * wave
+                dwave_dx = 2.0 * math.pi * ey * nu * (np.sign(X) * np.cos(nu * X) - 1j * np.sin(nu * X))
+                wgt = 0.5 * wg * L
+                p_ = p_ + wgt * (rem + wave)
+                dgx = dgx + wgt * (drem_dx + dwave_dx)
+                dgy = dgy + wgt * (drem_dy + dwave_dy)
+        phi += sgn * p_
+        dn += sgn * (dgx * nx + dgy * ny)
+    return phi, dn
+
+
+def far_field_damping(pan: Panels, omega: float, mode: str, rho: float = 1025.0, g: float = 9.81) -> float:
+    """b_kk from the energy radiated to both sides: the amplitude C of the outgoing wave potential
+    C·e^{νy − iν|x|} carries ρω|C|²/4 each way, so b = ρω(|C+|² + |C−|²)/2 (independent of the
+    near-field pressure integral of :func:`solve_section`: a check of the damping)."""
+    nu = omega * omega / g
+    x, y = pan.mid[:, 0], pan.mid[:, 1]
+    nx, ny = pan.normal[:, 0], pan.normal[:, 1]
+    parity, vn = {"2": (-1, nx), "3": (+1, ny), "4": (-1, x * ny - y * nx)}[mode]
+    phi, dn = _influence(pan, nu, parity)
+    sigma = np.linalg.solve(dn, vn.astype(complex))
+    c_plus = 0.0 + 0.0j
+    for sgn, mirror in ((1.0, False), (float(parity), True)):
+        ax, ay, bx, by = pan.a[:, 0], pan.a[:, 1], pan.b[:, 0], pan.b[:, 1]
+        if mirror:
+            ax, bx = -ax, -bx
+        L = np.hypot(bx - ax, by - ay)
+        for xg, wg in zip(GX, GW):
+            s = 0.5 * (xg + 1.0)
+            qx, qy = ax + s * (bx - ax), ay + s * (by - ay)
+            c_plus += sgn * np.sum(sigma * 0.5 * wg * L * np.exp(nu * qy) * np.exp(1j * nu * qx))
+    c_plus *= 2j * math.pi
+    return rho * omega * abs(c_plus) ** 2          # |C−| = |C+| by symmetry
+
+
+def first_irregular_frequency(breadth: float, draught: float, g: float = 9.81) -> float:
+    """ω of the first irregular frequency of a rectangle B × T: ν = k coth(kT), k = π/B."""
+    k = math.pi / breadth
+    return math.sqrt(g * k / math.tanh(k * draught))
+
+
+def solve_section(pan: Panels, omega: float | None, rho: float = 1025.0, g: float = 9.81):
+    """Added mass and damping per unit length at one frequency (None: infinite frequency)."""
+    nu = None if omega is None or not np.isfinite(omega) else omega * omega / g
+    x, y = pan.mid[:, 0], pan.mid[:, 1]
+    nx, ny = pan.normal[:, 0], pan.normal[:, 1]
+    roll_n = x * ny - y * nx
+    out = {}
+    for parity, modes in ((+1, {"3": ny}), (-1, {"2": nx, "4": roll_n})):
+        phi, dn = _influence(pan, nu, parity)
+        solution = {}
+        for k, vn in modes.items():
+            sigma = np.linalg.solve(dn, vn.astype(complex))
+            solution[k] = phi @ sigma
+        for j, nj in modes.items():
+            for k in modes:
+                integral = 2.0 * np.sum(solution[k] * nj * pan.length)      # both halves
+                out[j + k] = integral
+    w = 0.0 if nu is None else omega
+    res = {}
+    for key in ("22", "33", "44", "24"):
+        I = out[key]
+        res["a" + key] = -rho * I.real
+        res["b" + key] = rho * w * I.imag if nu is not None else 0.0
+    return res
