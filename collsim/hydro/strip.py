@@ -1,0 +1,174 @@
+"""Strip theory: a ship's 6×6 added mass A(ω), damping B(ω) and A∞ from 2-D sections (PHYSICS.md §3.1).
+
+Sections.  Unless the user gives them, stations along the waterline are derived from the main
+dimensions: draught T throughout, sectional area coefficient σ = C_M (midship coefficient; the
+estimate C_M = 1.006 − 0.0056·C_B^−3.56 of Kerlen 1970 when absent), and local breadth B·a(ξ) with
+the sectional-area curve a(ξ) = 1 on a parallel middle body |ξ| ≤ p and 1 − ((|ξ| − p)/(1 − p))^m
+towards the ends (ξ = 2x/L from midship), p and m such that the prismatic coefficient
+C_P = C_B/C_M is met (m = 2 and p = 3C_P − 2 for C_P ≥ 2/3, else p = 0 and m = C_P/(1 − C_P));
+breadths are floored at 5 % of B.  Each station is a Lewis section (``collsim.hydro.lewis``),
+clamped to a conformal form where needed.
+
+2-D coefficients per section from ``collsim.hydro.section2d`` below 0.9 × the first irregular
+frequency of the widest section, and at ω = ∞.  Integrated about the COG (x from the COG, roll
+about the COG at KG − T above the waterline)::
+
+    A22 = ∫a22 dx   A26 = ∫x a22 dx   A66 = ∫x² a22 dx   A24 = ∫a24,G dx   A46 = ∫x a24,G dx
+    A44 = ∫a44,G dx  A33 = ∫a33 dx   A35 = −∫x a33 dx   A55 = ∫x² a33 dx
+    a24,G = a24,O + z_G a22,   a44,G = a44,O + 2 z_G a24,O + z_G² a22
+
+Surge: A11 = m/(π·sqrt(L³/∇) − 14) (Söding 1982), frequency independent; B11 = 0.
+
+Coefficients are cached on disk (``$COLLSIM_CACHE_DIR`` or ``~/.cache/collsim/hydro``) under a
+sha256 of every input of the computation, so each distinct hull is computed once per machine.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .lewis import lewis_section
+from .retardation import ogilvie_error, retardation
+from .section2d import first_irregular_frequency, panels_from_contour, solve_section
+
+CACHE_VERSION = 1
+#: DOF pairs computed by strip theory (0-based: surge 0 … yaw 5)
+PAIRS = ((1, 1), (2, 2), (3, 3), (4, 4), (5, 5), (1, 3), (1, 5), (3, 5), (2, 4))
+
+
+@dataclass(frozen=True)
+class HullHydro:
+    omega: np.ndarray        # (n,) rad/s
+    A: np.ndarray            # (n, 6, 6) kg, kg m, kg m²
+    B: np.ndarray            # (n, 6, 6)
+    A_inf: np.ndarray        # (6, 6)
+    stations: np.ndarray     # (m, 4): x from COG, breadth, draught, σ used
+
+    def time_grid(self) -> np.ndarray:
+        """Times for K(t): step π/(8 ω_max) (16 points per period of the highest tabulated frequency),
+        up to 40 periods of the frequency a quarter into the table (K has decayed by then)."""
+        dt = math.pi / (8.0 * self.omega[-1])
+        t_end = 40.0 * 2.0 * math.pi / self.omega[len(self.omega) // 4]
+        return np.arange(0.0, t_end + dt, dt)
+
+    def retardation(self, t: np.ndarray) -> np.ndarray:
+        """K(t) (len(t), 6, 6) by the cosine transform of B."""
+        k = np.zeros((len(t), 6, 6))
+        for i, j in PAIRS:
+            if np.any(self.B[:, i, j]):
+                k[:, i, j] = retardation(self.omega, self.B[:, i, j], t)
+                k[:, j, i] = k[:, i, j]
+        return k
+
+    def ogilvie_errors(self, t: np.ndarray | None = None) -> dict[str, float]:
+        """Ogilvie consistency per computed DOF pair (relative to max |A − A∞|)."""
+        t = self.time_grid() if t is None else t
+        out = {}
+        for i, j in PAIRS:
+            a = self.A[:, i, j]
+            if np.max(np.abs(a - self.A_inf[i, j])) > 0:
+                out[f"{i + 1}{j + 1}"] = ogilvie_error(self.omega, a, self.B[:, i, j], self.A_inf[i, j], t)
+        return out
+
+
+def midship_coefficient(ship) -> float:
+    if ship.midship_coefficient is not None:
+        return ship.midship_coefficient
+    cb = ship.block_coefficient
+    return min(1.006 - 0.0056 * cb ** -3.56, 0.995)
+
+
+def stations(ship, rho: float, n: int = 16) -> np.ndarray:
+    """(n, 4) stations: x from the COG, local breadth, draught, sectional area coefficient."""
+    L, B, T = ship.length, ship.breadth, ship.draught
+    cb = ship.block_coefficient if ship.block_coefficient is not None else ship.mass / (rho * L * B * T)
+    cm = midship_coefficient(ship) if ship.midship_coefficient is not None else min(1.006 - 0.0056 * cb ** -3.56, 0.995)
+    cp = min(cb / cm, 0.999)
+    if cp >= 2.0 / 3.0:
+        m, p = 2.0, 3.0 * cp - 2.0
+    else:
+        m, p = cp / (1.0 - cp), 0.0
+    xi = -1.0 + (np.arange(n) + 0.5) * 2.0 / n
+    a = np.where(np.abs(xi) <= p, 1.0, 1.0 - ((np.abs(xi) - p) / (1.0 - p)) ** m)
+    b = np.maximum(B * a, 0.05 * B)
+    x = 0.5 * L * xi - ship.lcg
+    return np.column_stack([x, b, np.full(n, T), np.full(n, cm)])
+
+
+def _cache_dir() -> Path:
+    return Path(os.environ.get("COLLSIM_CACHE_DIR") or Path.home() / ".cache" / "collsim") / "hydro"
+
+
+def _section_table(b, t, sigma, omegas, rho, g, n_panels):
+    sec = lewis_section(b, t, sigma)
+    pan = panels_from_contour(sec.contour(n_panels + 1))
+    rows = [solve_section(pan, w, rho, g) for w in omegas]
+    inf = solve_section(pan, None, rho, g)
+    keys = ("a22", "a33", "a44", "a24", "b22", "b33", "b44", "b24")
+    return {k: np.array([r[k] for r in rows]) for k in keys}, {k: inf[k] for k in keys[:4]}
+
+
+def hull_hydro(ship, rho: float, g: float, n_stations: int = 16, n_freq: int = 40, n_panels: int = 32,
+               cache: bool = True) -> HullHydro:
+    """Strip-theory A(ω), B(ω), A∞ of a ship (about its COG), computed once per distinct hull."""
+    st = stations(ship, rho, n_stations)
+    w_irr = first_irregular_frequency(float(st[:, 1].max()), ship.draught, g)
+    omegas = np.linspace(0.02 * w_irr, 0.9 * w_irr, n_freq)
+    vol = ship.mass / rho
+    key_data = {"v": CACHE_VERSION, "stations": np.round(st, 12).tolist(), "omega": omegas.tolist(), "rho": rho,
+                "g": g, "panels": n_panels, "kg": ship.kg, "mass": ship.mass, "L": ship.length}
+    key = hashlib.sha256(json.dumps(key_data, sort_keys=True).encode()).hexdigest()[:24]
+    path = _cache_dir() / f"{key}.npz"
+    if cache and path.exists():
+        d = np.load(path)
+        return HullHydro(omega=d["omega"], A=d["A"], B=d["B"], A_inf=d["A_inf"], stations=d["stations"])
+    dx = ship.length / n_stations
+    zg = ship.kg - ship.draught                       # COG above the waterline
+    A = np.zeros((n_freq, 6, 6))
+    Bm = np.zeros((n_freq, 6, 6))
+    Ai = np.zeros((6, 6))
+    done: dict[tuple, tuple] = {}
+    for x, b, t, sig in st:
+        k = (round(b, 12), round(t, 12), round(sig, 12))
+        if k not in done:                              # the parallel middle body repeats one section
+            done[k] = _section_table(b, t, sig, omegas, rho, g, n_panels)
+        tab, inf = done[k]
+        for target, src, is_inf in ((A, tab, False), (Bm, tab, False), (Ai, inf, True)):
+            pre = "b" if target is Bm else "a"
+            s22, s33 = src[pre + "22"], src[pre + "33"]
+            s44 = src[pre + "44"] + 2 * zg * src[pre + "24"] + zg * zg * s22
+            s24 = src[pre + "24"] + zg * s22
+            sl = (Ellipsis,)
+            target[sl + (1, 1)] += s22 * dx
+            target[sl + (1, 5)] += x * s22 * dx
+            target[sl + (5, 5)] += x * x * s22 * dx
+            target[sl + (1, 3)] += s24 * dx
+            target[sl + (3, 5)] += x * s24 * dx
+            target[sl + (3, 3)] += s44 * dx
+            target[sl + (2, 2)] += s33 * dx
+            target[sl + (2, 4)] += -x * s33 * dx
+            target[sl + (4, 4)] += x * x * s33 * dx
+    for M in (A, Bm):
+        for i, j in PAIRS:
+            M[:, j, i] = M[:, i, j]
+    for i, j in PAIRS:
+        Ai[j, i] = Ai[i, j]
+    a11 = ship.mass / (math.pi * math.sqrt(ship.length ** 3 / vol) - 14.0)
+    A[:, 0, 0] = a11
+    Ai[0, 0] = a11
+    hh = HullHydro(omega=omegas, A=A, B=Bm, A_inf=Ai, stations=st)
+    if cache:
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            tmp = path.with_suffix(f".{os.getpid()}.tmp.npz")
+            np.savez(tmp, omega=omegas, A=A, B=Bm, A_inf=Ai, stations=st)
+            os.replace(tmp, path)
+        except OSError:
+            pass
+    return hh
