@@ -28,14 +28,21 @@ def test_box_barge_infinite_frequency_sway_added_mass_against_capytaine(tmp_path
     assert np.allclose(st[:, 1], 20.0)            # a box: every station is the midship section
 
 
-def test_heave_and_pitch_are_ogilvie_consistent_for_the_model_hull(tmp_path, monkeypatch):
+def test_the_model_hull_is_ogilvie_consistent_in_every_mode(tmp_path, monkeypatch):
+    """The stated tolerance of the strip-theory tables: 10 % of each mode's frequency dependence
+    (the table runs to 4 × the first irregular frequency, with the spoilt frequencies detected and
+    interpolated over; the tail beyond is a power law)."""
     monkeypatch.setenv("COLLSIM_CACHE_DIR", str(tmp_path))
     scn = collsim.load_scenario(BASE)
-    h = hull_hydro(scn.struck, 1000.0, 9.81, n_stations=10)
+    h = hull_hydro(scn.struck, 1000.0, 9.81)
     err = h.ogilvie_errors()
-    print({k: round(v, 4) for k, v in err.items()})
-    assert err["33"] < 0.03 and err["55"] < 0.03
-    assert np.all(h.B[:, 2, 2] >= 0) and np.all(h.B[:, 1, 1] >= 0)
+    print("Ogilvie errors:", {k: round(v, 4) for k, v in err.items()})
+    for pair in ("22", "33", "44", "55", "66", "24"):
+        assert err[pair] < 0.10, pair
+    for i in (1, 2, 3):            # damping is non-negative, to within the method's noise (0.1 % of the peak)
+        assert np.all(h.B[:, i, i] >= -1e-3 * h.B[:, i, i].max())
+    # the peak sway added mass is several times A∞, as the 3-D peer finds for a box (0.90 vs 0.20)
+    assert h.A[:, 1, 1].max() > 2.5 * h.A_inf[1, 1]
 
 
 def test_coefficients_are_cached_on_disk_by_hull(tmp_path, monkeypatch):

@@ -6,9 +6,8 @@
 ``retardation(omega, b, t)`` evaluates the cosine transform of a tabulated damping curve: the table
 by the trapezoidal rule on its own points (refined by linear interpolation), and the high-frequency
 tail beyond the last point as B(ω) = B_N·(ω_N/ω)^p with the exponent p from the last points' log-log
-slope (p = 2 for 2-D sway and heave sections at high frequency is typical): for p = 2 exactly in
-closed form with the sine and cosine integrals, otherwise numerically to 50·ω_N and by the leading
-asymptotic term beyond.  ``ogilvie_added_mass`` maps K back to A(ω); their difference from an
+slope, clamped to [1.05, 8] (p = 2 in closed form with the sine and cosine integrals, otherwise
+numerically to 50·ω_N and by the leading asymptotic term beyond).  ``ogilvie_added_mass`` maps K back to A(ω); their difference from an
 independently computed A(ω) is the consistency check reported for every hull.
 """
 from __future__ import annotations
@@ -60,7 +59,9 @@ def retardation(omega, b, t, refine: int = 8, tail: bool = True) -> np.ndarray:
         tb = t[i:i + step]
         k[i:i + step] = np.trapezoid(bf[None, :] * np.cos(fine[None, :] * tb[:, None]), fine, axis=1)
     if tail:
-        k = k + _tail_integral(omega[-1], b[-1], tail_exponent(omega, b), t)
+        # clamp the exponent: slower than 1/ω would not converge, faster than ω^-8 is negligible anyway
+        p = min(max(tail_exponent(omega, b), 1.05), 8.0)
+        k = k + _tail_integral(omega[-1], b[-1], p, t)
     return 2.0 / math.pi * k
 
 

@@ -19,10 +19,11 @@ integrated in closed form, the smooth remainder −2Re[e^{νZ}E1(νZ) + ln(νZ)]
 layer's normal derivative being π σ.  Forces on the section per unit length for unit velocity
 amplitude: −(iω a + b) = ρ iω ∫ φ n ds, roll about the point O on the centreline at the waterline.
 
-Irregular frequencies (eigenvalues of the interior Dirichlet problem) make every such method
-wrong near them; the coefficients are computed below 0.9 × the first one of a rectangle of the
-section's breadth and draught and extended beyond by the documented high-frequency model of
-``collsim.hydro.strip``.
+Irregular frequencies (eigenvalues of the interior problem) make the plain source method wrong in
+narrow bands around them.  Each solution therefore also reports the damping from the energy its
+source distribution radiates; where that disagrees with the pressure integral the frequency is
+dropped from the table (``collsim.hydro.strip``), which lets the table run well past the first
+irregular frequency.
 """
 from __future__ import annotations
 
@@ -142,6 +143,17 @@ def far_field_damping(pan: Panels, omega: float, mode: str, rho: float = 1025.0,
     parity, vn = {"2": (-1, nx), "3": (+1, ny), "4": (-1, x * ny - y * nx)}[mode]
     phi, dn = _influence(pan, nu, parity)
     sigma = np.linalg.solve(dn, vn.astype(complex))
+    return rho * omega * abs(_far_amplitude(pan, sigma, nu, parity)) ** 2     # |C−| = |C+| by symmetry
+
+
+def first_irregular_frequency(breadth: float, draught: float, g: float = 9.81) -> float:
+    """ω of the first irregular frequency of a rectangle B × T: ν = k coth(kT), k = π/B."""
+    k = math.pi / breadth
+    return math.sqrt(g * k / math.tanh(k * draught))
+
+
+def _far_amplitude(pan: Panels, sigma: np.ndarray, nu: float, parity: int) -> complex:
+    """Amplitude C+ of the outgoing wave potential C·e^{νy − iνx} of a source distribution (x → +∞)."""
     c_plus = 0.0 + 0.0j
     for sgn, mirror in ((1.0, False), (float(parity), True)):
         ax, ay, bx, by = pan.a[:, 0], pan.a[:, 1], pan.b[:, 0], pan.b[:, 1]
@@ -152,29 +164,30 @@ def far_field_damping(pan: Panels, omega: float, mode: str, rho: float = 1025.0,
             s = 0.5 * (xg + 1.0)
             qx, qy = ax + s * (bx - ax), ay + s * (by - ay)
             c_plus += sgn * np.sum(sigma * 0.5 * wg * L * np.exp(nu * qy) * np.exp(1j * nu * qx))
-    c_plus *= 2j * math.pi
-    return rho * omega * abs(c_plus) ** 2          # |C−| = |C+| by symmetry
-
-
-def first_irregular_frequency(breadth: float, draught: float, g: float = 9.81) -> float:
-    """ω of the first irregular frequency of a rectangle B × T: ν = k coth(kT), k = π/B."""
-    k = math.pi / breadth
-    return math.sqrt(g * k / math.tanh(k * draught))
+    return 2j * math.pi * c_plus
 
 
 def solve_section(pan: Panels, omega: float | None, rho: float = 1025.0, g: float = 9.81):
-    """Added mass and damping per unit length at one frequency (None: infinite frequency)."""
+    """Added mass and damping per unit length at one frequency (None: infinite frequency).
+
+    Also returns ``"far22"``, ``"far33"``, ``"far44"``: the damping from the radiated wave energy
+    of the same source distribution (ρω|C+|²).  Near an irregular frequency the plain source method
+    is wrong and the two disagree — the flag :func:`collsim.hydro.strip.hull_hydro` uses to drop
+    those frequencies."""
     nu = None if omega is None or not np.isfinite(omega) else omega * omega / g
     x, y = pan.mid[:, 0], pan.mid[:, 1]
     nx, ny = pan.normal[:, 0], pan.normal[:, 1]
     roll_n = x * ny - y * nx
     out = {}
+    far = {}
     for parity, modes in ((+1, {"3": ny}), (-1, {"2": nx, "4": roll_n})):
         phi, dn = _influence(pan, nu, parity)
         solution = {}
         for k, vn in modes.items():
             sigma = np.linalg.solve(dn, vn.astype(complex))
             solution[k] = phi @ sigma
+            if nu is not None:
+                far[k] = rho * omega * abs(_far_amplitude(pan, sigma, nu, parity)) ** 2
         for j, nj in modes.items():
             for k in modes:
                 integral = 2.0 * np.sum(solution[k] * nj * pan.length)      # both halves
@@ -185,4 +198,6 @@ def solve_section(pan: Panels, omega: float | None, rho: float = 1025.0, g: floa
         I = out[key]
         res["a" + key] = -rho * I.real
         res["b" + key] = rho * w * I.imag if nu is not None else 0.0
+    for k in ("2", "3", "4"):
+        res["far" + k * 2] = far.get(k, 0.0)
     return res

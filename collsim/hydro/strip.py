@@ -9,8 +9,10 @@ C_P = C_B/C_M is met (m = 2 and p = 3C_P − 2 for C_P ≥ 2/3, else p = 0 and m
 breadths are floored at 5 % of B.  Each station is a Lewis section (``collsim.hydro.lewis``),
 clamped to a conformal form where needed.
 
-2-D coefficients per section from ``collsim.hydro.section2d`` below 0.9 × the first irregular
-frequency of the widest section, and at ω = ∞.  Integrated about the COG (x from the COG, roll
+2-D coefficients per section from ``collsim.hydro.section2d`` up to 4 × the first irregular
+frequency of the widest section (frequencies where the plain source method is spoilt by an
+irregular frequency are detected — pressure vs radiated-energy damping — and interpolated over),
+and at ω = ∞.  Integrated about the COG (x from the COG, roll
 about the COG at KG − T above the waterline)::
 
     A22 = ∫a22 dx   A26 = ∫x a22 dx   A66 = ∫x² a22 dx   A24 = ∫a24,G dx   A46 = ∫x a24,G dx
@@ -37,7 +39,7 @@ from .lewis import lewis_section
 from .retardation import ogilvie_error, retardation
 from .section2d import first_irregular_frequency, panels_from_contour, solve_section
 
-CACHE_VERSION = 1
+CACHE_VERSION = 2
 #: DOF pairs computed by strip theory (0-based: surge 0 … yaw 5)
 PAIRS = ((1, 1), (2, 2), (3, 3), (4, 4), (5, 5), (1, 3), (1, 5), (3, 5), (2, 4))
 
@@ -67,13 +69,20 @@ class HullHydro:
         return k
 
     def ogilvie_errors(self, t: np.ndarray | None = None) -> dict[str, float]:
-        """Ogilvie consistency per computed DOF pair (relative to max |A − A∞|)."""
+        """Ogilvie consistency per DOF pair: max |A_Ogilvie − A| over the table, relative to
+        max |A − A∞| of the pair (for a coupling: the geometric mean of its two diagonal terms',
+        so that a coupling that nearly vanishes, e.g. A26 of a fore-aft symmetric hull, is judged
+        against the size of the motions it couples)."""
         t = self.time_grid() if t is None else t
+        scale = {i: np.max(np.abs(self.A[:, i, i] - self.A_inf[i, i])) for i in range(1, 6)}
         out = {}
         for i, j in PAIRS:
             a = self.A[:, i, j]
-            if np.max(np.abs(a - self.A_inf[i, j])) > 0:
-                out[f"{i + 1}{j + 1}"] = ogilvie_error(self.omega, a, self.B[:, i, j], self.A_inf[i, j], t)
+            from .retardation import ogilvie_added_mass
+            a_o = ogilvie_added_mass(self.omega, retardation(self.omega, self.B[:, i, j], t), t, self.A_inf[i, j])
+            ref = scale[i] if i == j else math.sqrt(scale[i] * scale[j])
+            if ref > 0:
+                out[f"{i + 1}{j + 1}"] = float(np.max(np.abs(a_o - a)) / ref)
         return out
 
 
@@ -105,24 +114,43 @@ def _cache_dir() -> Path:
     return Path(os.environ.get("COLLSIM_CACHE_DIR") or Path.home() / ".cache" / "collsim") / "hydro"
 
 
+#: a frequency is dropped from a section's table where the pressure-integral damping of a mode
+#: differs from its radiated-energy damping by more than this share of the mode's peak damping
+IRREGULAR_TOL = 0.01
+
+
 def _section_table(b, t, sigma, omegas, rho, g, n_panels):
+    """A section's coefficients on ``omegas``; frequencies flagged as irregular are replaced by linear
+    interpolation between their good neighbours (the flag: pressure vs radiated-energy damping)."""
     sec = lewis_section(b, t, sigma)
     pan = panels_from_contour(sec.contour(n_panels + 1))
     rows = [solve_section(pan, w, rho, g) for w in omegas]
     inf = solve_section(pan, None, rho, g)
     keys = ("a22", "a33", "a44", "a24", "b22", "b33", "b44", "b24")
-    return {k: np.array([r[k] for r in rows]) for k in keys}, {k: inf[k] for k in keys[:4]}
+    tab = {k: np.array([r[k] for r in rows]) for k in keys}
+    bad = np.zeros(len(omegas), bool)
+    for m in ("22", "33", "44"):
+        near = tab["b" + m]
+        far = np.array([r["far" + m] for r in rows])
+        scale = max(np.max(np.abs(far)), 1e-300)
+        bad |= np.abs(near - far) > IRREGULAR_TOL * scale
+    good = ~bad
+    if good.sum() >= 2 and bad.any():
+        for k in keys:
+            tab[k] = np.interp(omegas, omegas[good], tab[k][good])
+    return tab, {k: inf[k] for k in keys[:4]}, int(bad.sum())
 
 
-def hull_hydro(ship, rho: float, g: float, n_stations: int = 16, n_freq: int = 40, n_panels: int = 32,
-               cache: bool = True) -> HullHydro:
+def hull_hydro(ship, rho: float, g: float, n_stations: int = 12, n_freq: int = 64, n_panels: int = 32,
+               cache: bool = True, top: float = 4.0) -> HullHydro:
     """Strip-theory A(ω), B(ω), A∞ of a ship (about its COG), computed once per distinct hull."""
     st = stations(ship, rho, n_stations)
     w_irr = first_irregular_frequency(float(st[:, 1].max()), ship.draught, g)
-    omegas = np.linspace(0.02 * w_irr, 0.9 * w_irr, n_freq)
+    omegas = np.linspace(0.02 * w_irr, top * w_irr, n_freq)
     vol = ship.mass / rho
     key_data = {"v": CACHE_VERSION, "stations": np.round(st, 12).tolist(), "omega": omegas.tolist(), "rho": rho,
-                "g": g, "panels": n_panels, "kg": ship.kg, "mass": ship.mass, "L": ship.length}
+                "g": g, "panels": n_panels, "kg": ship.kg, "mass": ship.mass, "L": ship.length,
+                "irregular_tol": IRREGULAR_TOL}
     key = hashlib.sha256(json.dumps(key_data, sort_keys=True).encode()).hexdigest()[:24]
     path = _cache_dir() / f"{key}.npz"
     if cache and path.exists():
@@ -138,7 +166,7 @@ def hull_hydro(ship, rho: float, g: float, n_stations: int = 16, n_freq: int = 4
         k = (round(b, 12), round(t, 12), round(sig, 12))
         if k not in done:                              # the parallel middle body repeats one section
             done[k] = _section_table(b, t, sig, omegas, rho, g, n_panels)
-        tab, inf = done[k]
+        tab, inf, _ = done[k]
         for target, src, is_inf in ((A, tab, False), (Bm, tab, False), (Ai, inf, True)):
             pre = "b" if target is Bm else "a"
             s22, s33 = src[pre + "22"], src[pre + "33"]
