@@ -6,7 +6,9 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: setup example test clean
+PEER   := .cache/capytaine_peer.json
+
+.PHONY: setup example test peer clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -22,8 +24,22 @@ example: $(STAMP)
 	rm -rf results/example-grid
 	$(BIN)/collsim sweep scenarios/sweep_grid.toml --out results/example-grid
 
-test: $(STAMP)
+# capytaine (the 3-D panel-method peer of the strip theory) needs pandas < 3: its own environment
+.venv-bem/.installed:
+	$(PYTHON) -m venv .venv-bem
+	.venv-bem/bin/python -m pip install --quiet --upgrade pip
+	.venv-bem/bin/python -m pip install --quiet 'capytaine>=2.2' 'pandas<3'
+	touch .venv-bem/.installed
+
+$(PEER): $(STAMP) .venv-bem/.installed tools/peer_input.py tools/capytaine_peer.py
+	mkdir -p .cache
+	$(BIN)/python tools/peer_input.py .cache/peer_input.json
+	.venv-bem/bin/python tools/capytaine_peer.py .cache/peer_input.json $(PEER)
+
+peer: $(PEER)
+
+test: $(STAMP) $(PEER)
 	$(BIN)/python -m pytest -q
 
 clean:
-	rm -rf $(VENV) results .pytest_cache
+	rm -rf $(VENV) .venv-bem .cache results .pytest_cache
