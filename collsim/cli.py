@@ -123,6 +123,53 @@ def compare(scenarios) -> None:
 
 
 @main.command()
+@click.argument("scenario", type=click.Path(dir_okay=False))
+@click.option("--plot", "plot_dir", type=click.Path(file_okay=False),
+              help="Also draw A(ω), B(ω) and K(t) of both ships into PNG files in this folder.")
+@_guard
+def hydro(scenario, plot_dir) -> None:
+    """Print each ship's strip-theory A(ω), B(ω), K(t) and the Ogilvie check (frequency-dependent
+    radiation, in progress: the simulation does not use these yet)."""
+    from .hydro.strip import hull_hydro
+
+    scn = _load(scenario)
+    env = scn.environment
+    for ship in (scn.striking, scn.struck):
+        hh = hull_hydro(ship, env.water_density, env.gravity)
+        click.echo(_hydro_table(ship, hh))
+        if plot_dir:
+            from .plots import write_hydro_plots
+
+            for p in write_hydro_plots(ship.key, hh, plot_dir):
+                click.echo(f"wrote {p}")
+
+
+def _hydro_table(ship, hh) -> str:
+    import numpy as np
+
+    m = ship.mass
+    lines = [f"{ship.key}: strip theory, {len(hh.stations)} Lewis stations, {len(hh.omega)} frequencies "
+             f"{hh.omega[0]:.3g} … {hh.omega[-1]:.3g} rad/s",
+             "  A∞ diagonal [kg; kg m² for roll, pitch, yaw]: "
+             + ", ".join(f"A{i + 1}{i + 1} = {hh.A_inf[i, i]:.4g}" for i in range(6))
+             + f"  (A∞22/m = {hh.A_inf[1, 1] / m:.3f})",
+             f"  {'ω [rad/s]':>10}" + "".join(f"{k:>11}" for k in ("A22/m", "B22/m", "A33/m", "B33/m", "A44", "B44",
+                                                                   "A66", "B66"))]
+    for i in np.linspace(0, len(hh.omega) - 1, 12).astype(int):
+        a, b = hh.A[i], hh.B[i]
+        lines.append(f"  {hh.omega[i]:10.4g}" + "".join(f"{v:11.4g}" for v in (
+            a[1, 1] / m, b[1, 1] / m, a[2, 2] / m, b[2, 2] / m, a[3, 3], b[3, 3], a[5, 5], b[5, 5])))
+    t = hh.time_grid()
+    k = hh.retardation(t)
+    picks = np.linspace(0, len(t) - 1, 7).astype(int)
+    lines.append("  K(t): " + "; ".join(f"t = {t[j]:.3g} s: K22 {k[j, 1, 1]:.3g}, K33 {k[j, 2, 2]:.3g}" for j in picks[:4]))
+    err = hh.ogilvie_errors(t)
+    lines.append("  Ogilvie check (max |A_Ogilvie − A| / max |A − A∞|): "
+                 + ", ".join(f"{kk} {100 * v:.1f} %" for kk, v in err.items()))
+    return "\n".join(lines)
+
+
+@main.command()
 @click.argument("sweep_file", metavar="SWEEP", type=click.Path(dir_okay=False))
 @click.option("--out", "out_dir", type=click.Path(file_okay=False), required=True,
               help="Folder for the datasets cases/, energy/, penetration/ and manifest.json.")

@@ -111,3 +111,34 @@ def _save(fig, path: Path, plt) -> Path:
     plt.close(fig)
     os.replace(tmp, path)
     return path
+
+
+def write_hydro_plots(name: str, hh, out_dir: str | Path) -> list[Path]:
+    """A(ω), B(ω) and K(t) of one ship's strip-theory coefficients (``collsim hydro --plot``)."""
+    plt = _plt()
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    labels = {(1, 1): "sway 22", (2, 2): "heave 33", (3, 3): "roll 44", (4, 4): "pitch 55", (5, 5): "yaw 66"}
+    fig, axes = plt.subplots(2, 1, figsize=(6.4, 6.4), sharex=True)
+    for (i, j), lab in labels.items():
+        ref = max(np.max(np.abs(hh.A[:, i, j])), 1e-300)
+        axes[0].plot(hh.omega, hh.A[:, i, j] / ref, label=lab)
+        axes[1].plot(hh.omega, hh.B[:, i, j] / max(np.max(np.abs(hh.B[:, i, j])), 1e-300), label=lab)
+    axes[0].set_ylabel("A(ω) / max")
+    axes[1].set_ylabel("B(ω) / max")
+    axes[1].set_xlabel("ω [rad/s]")
+    axes[0].legend(fontsize=8)
+    axes[0].set_title(f"{name}: strip-theory radiation coefficients", fontsize=9)
+    paths = [_save(fig, out_dir / f"{name}_radiation_coefficients.png", plt)]
+    t = hh.time_grid()
+    k = hh.retardation(t)
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    for (i, j), lab in labels.items():
+        ax.plot(t, k[:, i, j] / max(np.max(np.abs(k[:, i, j])), 1e-300), label=lab)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("K(t) / max")
+    ax.set_xlim(0, t[-1] / 4)
+    ax.legend(fontsize=8)
+    ax.set_title(f"{name}: retardation functions", fontsize=9)
+    paths.append(_save(fig, out_dir / f"{name}_retardation.png", plt))
+    return paths

@@ -38,8 +38,7 @@ def strip_for(name, h):
     return ship, hull_hydro(ship, h["rho"], 9.81)
 
 
-def test_strip_theory_against_capytaine(tmp_path, monkeypatch):
-    monkeypatch.setenv("COLLSIM_CACHE_DIR", str(tmp_path))
+def test_strip_theory_against_capytaine():
     peer = load_peer()
     print(f"\ncapytaine {peer['capytaine']}, {peer['seconds']:.1f} s")
     for name, h in peer["hulls"].items():

@@ -28,11 +28,10 @@ def test_box_barge_infinite_frequency_sway_added_mass_against_capytaine(tmp_path
     assert np.allclose(st[:, 1], 20.0)            # a box: every station is the midship section
 
 
-def test_the_model_hull_is_ogilvie_consistent_in_every_mode(tmp_path, monkeypatch):
+def test_the_model_hull_is_ogilvie_consistent_in_every_mode():
     """The stated tolerance of the strip-theory tables: 10 % of each mode's frequency dependence
     (the table runs to 4 × the first irregular frequency, with the spoilt frequencies detected and
     interpolated over; the tail beyond is a power law)."""
-    monkeypatch.setenv("COLLSIM_CACHE_DIR", str(tmp_path))
     scn = collsim.load_scenario(BASE)
     h = hull_hydro(scn.struck, 1000.0, 9.81)
     err = h.ogilvie_errors()
@@ -55,3 +54,18 @@ def test_coefficients_are_cached_on_disk_by_hull(tmp_path, monkeypatch):
     np.testing.assert_array_equal(first.A, again.A)
     hull_hydro(box(draught=4.0, mass=1025.0 * 100 * 20 * 4), 1025.0, 9.81, n_stations=6, n_freq=4)
     assert len(list((tmp_path / "hydro").glob("*.npz"))) == 2
+
+
+def test_hydro_command_prints_tables_and_draws(tmp_path):
+    from click.testing import CliRunner
+
+    from collsim.cli import main
+
+    res = CliRunner().invoke(main, ["hydro", str(BASE), "--plot", str(tmp_path)])
+    assert res.exit_code == 0, res.output
+    for word in ("striking: strip theory", "struck: strip theory", "A∞ diagonal", "Ogilvie check", "K(t)"):
+        assert word in res.output
+    pngs = sorted(p.name for p in tmp_path.glob("*.png"))
+    assert pngs == ["striking_radiation_coefficients.png", "striking_retardation.png",
+                    "struck_radiation_coefficients.png", "struck_retardation.png"]
+    assert all((tmp_path / p).stat().st_size > 10_000 for p in pngs)
