@@ -105,3 +105,26 @@ def test_memory_force_after_a_unit_velocity_step():
     w = np.linspace(0.0, 40.0, 2001)
     k_tf = retardation(w, b_exact(w), np.arange(n + 1) * dt)
     assert convolution(k_tf, np.ones(n + 1), n, dt) == pytest.approx(expected, rel=5e-4)
+
+
+def test_state_space_fit_recovers_the_analytic_pair_and_fits_sway():
+    from collsim.hydro.statespace import fit_state_space
+    from collsim.hydro.strip import hull_hydro
+
+    om = np.linspace(0.05, 20.0, 200)
+    kiw = K0 * 1j * om / (W0 ** 2 - om ** 2 + 2j * ALPHA * om)
+    ss = fit_state_space(om, kiw, order=2)
+    np.testing.assert_allclose(ss.A, [[0.0, 1.0], [-W0 ** 2, -2 * ALPHA]], atol=1e-9)
+    np.testing.assert_allclose(ss.C, [0.0, K0], rtol=1e-9)
+    assert ss.error < 1e-12
+    # the sway and yaw retardation of the model hull, order 4: stable, a few per cent
+    import collsim
+    from helpers import BASE
+
+    h = hull_hydro(collsim.load_scenario(BASE).struck, 1000.0, 9.81)
+    for i in (1, 5):
+        k = h.B[:, i, i] + 1j * h.omega * (h.A[:, i, i] - h.A_inf[i, i])
+        fit = fit_state_space(h.omega, k, order=4)
+        print(f"state-space fit, mode {i + 1}{i + 1}, order 4: {100 * fit.error:.1f} % RMS")
+        assert fit.error < 0.05
+        assert np.all(np.linalg.eigvals(fit.A).real < 0)
