@@ -93,7 +93,7 @@ class ReferenceCase:
 
     # ------------------------------------------------------------------ contact (vectorised)
     def contact(self, y, vreg):
-        sa, sb, cp = self.sa, self.sb, self.cp
+        sa, cp = self.sa, self.cp
         a, b, c, blen = sa[L.SH_BOW_A], sa[L.SH_BOW_B], sa[L.SH_BOW_C], sa[L.SH_BOW_LEN]
         xt, zt = sa[L.SH_TIP_X], sa[L.SH_TIP_Z]
         sigma, mu, sbd = cp[L.CP_SIGMA], cp[L.CP_MU], cp[L.CP_SPRINGBACK]

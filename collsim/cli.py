@@ -19,10 +19,6 @@ from . import __version__
 from .errors import CollsimError
 
 
-class _Ctx:
-    debug = False
-
-
 def _fail(exc: BaseException, debug: bool) -> None:
     if debug:
         traceback.print_exception(exc)

@@ -99,7 +99,7 @@ def zhang(scenario, mu: float | None = None, restitution: float = 0.0) -> ZhangR
     """Energy absorbed in the impact after Zhang (1999); μ defaults to the scenario's side friction."""
     mu = scenario.struck.side.friction_coefficient if mu is None else mu
     W, v0, n, t = impact_geometry(scenario)
-    vn0, vt0 = float(n @ v0), float(t @ v0)
+    vn0 = float(n @ v0)
     if vn0 >= 0.0:                                           # not approaching: no impact
         return ZhangResult(0.0, 0.0, 0.0, True, 0.0, 0.0, 0.0, (0.0, 0.0))
 

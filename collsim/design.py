@@ -37,7 +37,6 @@ from scipy.stats import qmc
 
 from .errors import ScenarioError
 from .model import Scenario, scenario_from_dict
-from .model._fields import to_mapping
 from .model.scenario import FORMAT_VERSION, Scenario as _Scenario, apply_overrides, read_toml
 from .model.ship import Ship, Tank
 

@@ -1,13 +1,11 @@
 """Whole-collision oracles: the symmetric closed form, energy balance and time-step convergence of
 every shipped scenario, friction stick/slip, status codes."""
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import collsim
-from collsim.kernels import layout as L
 from helpers import SCENARIO_FILES, scenario
 
 SHIPPED = SCENARIO_FILES

@@ -18,7 +18,7 @@ from scipy import stats
 
 import collsim
 from collsim.cli import main
-from collsim.design import Parameter, load_sweep, plan, sweep_from_dict, trapezoid_pdf, trapezoid_ppf
+from collsim.design import load_sweep, plan, sweep_from_dict, trapezoid_pdf, trapezoid_ppf
 from helpers import SCENARIOS, SWEEP_FILES
 
 BASE60 = str(SCENARIOS / "model_scale_oblique_60.toml")

@@ -36,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from .lewis import lewis_section
-from .retardation import ogilvie_error, retardation
+from .retardation import ogilvie_added_mass, retardation
 from .section2d import first_irregular_frequency, panels_from_contour, solve_section
 
 CACHE_VERSION = 2
@@ -78,7 +78,6 @@ class HullHydro:
         out = {}
         for i, j in PAIRS:
             a = self.A[:, i, j]
-            from .retardation import ogilvie_added_mass
             a_o = ogilvie_added_mass(self.omega, retardation(self.omega, self.B[:, i, j], t), t, self.A_inf[i, j])
             ref = scale[i] if i == j else math.sqrt(scale[i] * scale[j])
             if ref > 0:

@@ -24,7 +24,7 @@ from .complementary import (beam_energy, beam_rhs, max_wave_ratio, slosh_energie
                             slosh_wrench)
 from .contact import VIRGIN, contact_eval
 from .hydro import drag_wrench, restoring_wrench
-from .integrator import N_STAGES, DP5_C, dp5_error_norm, dp5_solution, dp5_stage_state
+from .integrator import N_STAGES, dp5_error_norm, dp5_solution, dp5_stage_state
 from .layout import (CD_ACTIVE, CD_VISITED, OUT_ACTIVE, OUT_COLUMNS, BEAM_P, BEAM_PD, GG_PHI_C, OUT_MAX_BEND, OUT_MAX_WAVE, SH_BEAM_L, SH_BEAM_ON,
                      SH_BEAM_X0, SH_LCG, SH_OSC_COUNT, STATUS_SLOSH_ROOF, TS_BEAM_P, TS_BEAM_PD, TS_BEND_DEFL,
                      TS_V_MID, TS_WAVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX, CD_MX, CD_NSUM,
@@ -33,13 +33,13 @@ from .layout import (CD_ACTIVE, CD_VISITED, OUT_ACTIVE, OUT_COLUMNS, BEAM_P, BEA
                      CP_ROLL_LIMIT, CP_SLIDE, CP_SPEED, CP_STAGE_CONTACT, CP_STRUCK_SPEED, CP_X_CONTACT,
                      GG_D0, GG_DU, GG_DW, GG_E1, GG_E2, GG_N, GG_NU, GG_NW, GG_O, GG_PLANE, GG_U0, GG_W0,
                      GG_Z_DECK, GG_Z_KEEL, HF_CONTACT_A, HF_CONTACT_B, HF_DRAG_A, HF_DRAG_B, HF_FRICTION_A,
-                     HF_FRICTION_B, HF_VREG, N_DIAG, N_ERR_STATE, N_GRID, N_HELD, N_STATE, N_TS, OUT_AVAILABLE,
+                     HF_FRICTION_B, HF_VREG, N_DIAG, N_ERR_STATE, N_GRID, N_HELD, N_STATE, OUT_AVAILABLE,
                      OUT_BALANCE, OUT_BENDING, OUT_CONTACT_DUR, OUT_DEFORMATION, OUT_DLEN, OUT_DRAG_A,
                      OUT_DRAG_B, OUT_DX_MAX, OUT_DX_MIN, OUT_DZ_MAX, OUT_DZ_MIN, OUT_ELASTIC, OUT_END_TIME,
                      OUT_FRICTION, OUT_KE_A, OUT_KE_B, OUT_MAX_BALANCE, OUT_MAX_ERR, OUT_MAX_FN, OUT_MAX_FT,
                      OUT_MAX_PEN, OUT_N_STEPS, OUT_PLASTIC, OUT_RAD_A, OUT_RAD_B, OUT_RESTORING, OUT_SLIDE,
                      OUT_SLOSHING, OUT_TIP_X_END, OUT_TIP_Y_END, OUT_TS_ROWS, PATH_N, S_NU, SH_B, SH_BOW_A,
-                     SH_BOW_B, SH_BOW_C, SH_BOW_LEN, SH_D, SH_KG, SH_M, SH_MINV, SH_T, SH_TIP_X, SH_TIP_Z, ST_A,
+                     SH_BOW_B, SH_BOW_C, SH_BOW_LEN, SH_D, SH_KG, SH_MINV, SH_T, SH_TIP_X, SH_TIP_Z, ST_A,
                      ST_B, STATUS_BOW_OVERRUN, STATUS_GRID_EXCEEDED, STATUS_MAX_DURATION, STATUS_NO_CONTACT,
                      STATUS_NON_FINITE, STATUS_OK, STATUS_ROLL_LIMIT, TS_A, TS_B, TS_BALANCE, TS_E_BEND,
                      TS_E_DEF, TS_E_DRAG_A, TS_E_DRAG_B, TS_E_FRIC, TS_E_KIN_A, TS_E_KIN_B, TS_E_RAD_A,

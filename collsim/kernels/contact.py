@@ -195,7 +195,7 @@ def contact_eval(y, sa, sb, cp, gg, grid, update, vreg, Rs, vec, held, diag):
         w0 = gg[GG_W0]
         e1x, e1y, e1z = gg[GG_E1], gg[GG_E1 + 1], gg[GG_E1 + 2]
         e2x, e2y, e2z = gg[GG_E2], gg[GG_E2 + 1], gg[GG_E2 + 2]
-        d0x, d0y, d0z = gg[GG_D0], gg[GG_D0 + 1], gg[GG_D0 + 2]
+        d0x, d0z = gg[GG_D0], gg[GG_D0 + 2]
         # bounding box of the immersed cap: the cylinder over the section of radius r*
         sst = c * rstar * rstar
         ucs0 = 0.0

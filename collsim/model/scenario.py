@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ScenarioError, ScenarioFileError
-from ._fields import MODEL, Rule, check, fld, from_mapping, keyfield, nonneg, one_of, open_, positive, to_mapping
+from ._fields import MODEL, Rule, check, fld, from_mapping, keyfield, one_of, open_, positive, to_mapping
 from .ship import Bow, HullGirder, Ship, Side, build_tanks
 
 FORMAT_VERSION = 1
