@@ -21,6 +21,8 @@ import numpy as np
 
 from .errors import ScenarioError
 from .hydro import generalised_mass, hoerner_cd, hydrostatics
+from .hydro.added_mass import rigid_body_mass
+from .hydro.strip import hull_hydro
 from .hydro.beam import natural_frequency
 from .hydro.sloshing import sloshing_modes
 from .kernels import layout as L
@@ -37,7 +39,9 @@ def ship_key(ship: Ship, scenario: Scenario) -> str:
     """Canonical hash of what a ship's packed rows depend on (ship, environment, solver switches)."""
     sol = scenario.solver
     blob = json.dumps({"ship": to_mapping(ship), "env": to_mapping(scenario.environment),
-                       "radiation": sol.radiation, "sloshing": sol.sloshing, "hull_bending": sol.hull_bending},
+                       "radiation": sol.radiation, "sloshing": sol.sloshing, "hull_bending": sol.hull_bending,
+                       # the memory tables are sampled at the time step, up to the duration
+                       "memory_grid": [scenario.time_step, scenario.max_duration] if sol.radiation == "memory" else None},
                       sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()
 
@@ -88,6 +92,9 @@ def pack_ship(ship: Ship, scenario: Scenario, osc: np.ndarray | None = None) -> 
         raise ScenarioError(f"{ship.key}.kg", f"the ship is unstable in pitch: GM_L = {hs.gm_l:.4g} m <= 0",
                             ship.kg, f"a lower KG, or an explicit {ship.key}.gm_l > 0")
     row = np.zeros(L.N_SHIP)
+    hh = None
+    if scenario.solver.radiation == "memory":
+        hh = hull_hydro(ship, env.water_density, env.gravity)
     row[L.SH_L] = ship.length
     row[L.SH_B] = ship.breadth
     row[L.SH_D] = ship.depth
@@ -95,7 +102,10 @@ def pack_ship(ship: Ship, scenario: Scenario, osc: np.ndarray | None = None) -> 
     row[L.SH_KG] = ship.kg
     row[L.SH_LCG] = ship.lcg
     row[L.SH_MASS] = ship.mass
-    m = generalised_mass(ship, scenario.solver.radiation)
+    if hh is not None:                                  # A∞ of strip theory on the mass side
+        m = rigid_body_mass(ship) + hh.A_inf
+    else:
+        m = generalised_mass(ship, scenario.solver.radiation)
     if osc is not None and len(osc):
         m[0, 0] -= osc[osc[:, L.OS_DIR] == 0, L.OS_MASS].sum()
         m[1, 1] -= osc[osc[:, L.OS_DIR] == 1, L.OS_MASS].sum()
@@ -117,7 +127,10 @@ def pack_ship(ship: Ship, scenario: Scenario, osc: np.ndarray | None = None) -> 
         row[L.SH_TIP_X] = bow.tip[0]
         row[L.SH_TIP_Z] = ship.z_body(bow.tip[1])
     if ship.hull_girder is not None and scenario.solver.hull_bending:
-        mu = ship.mass * (1.0 + (ship.added_mass[1] if scenario.solver.radiation != "none" else 0.0)) / ship.length
+        if hh is not None:
+            mu = (ship.mass + hh.A_inf[1, 1]) / ship.length
+        else:
+            mu = ship.mass * (1.0 + (ship.added_mass[1] if scenario.solver.radiation != "none" else 0.0)) / ship.length
         om = natural_frequency(ship.hull_girder.flexural_rigidity, mu, ship.length)
         row[L.SH_BEAM_ON] = 1.0
         row[L.SH_BEAM_OMEGA] = om
@@ -126,6 +139,18 @@ def pack_ship(ship: Ship, scenario: Scenario, osc: np.ndarray | None = None) -> 
         row[L.SH_BEAM_X0] = ship.lcg + 0.5 * ship.length
         row[L.SH_BEAM_L] = ship.length
     return row
+
+
+def memory_tables(ship: Ship, scenario: Scenario) -> np.ndarray:
+    """(N_MEM_PAIRS, N) retardation functions K_ij(k·Δt) of the ship, up to the shorter of the
+    coefficients' decay time and the case's duration (radiation = "memory")."""
+    env = scenario.environment
+    hh = hull_hydro(ship, env.water_density, env.gravity)
+    dt = scenario.time_step
+    t_end = min(hh.time_grid()[-1], scenario.max_duration + dt)
+    t = np.arange(0.0, t_end + 0.5 * dt, dt)
+    k = hh.retardation(t)
+    return np.array([k[:, i, j] for i, j in L.MEM_PAIRS])
 
 
 def check_time_step(ship: Ship, row: np.ndarray, osc: np.ndarray, scenario: Scenario) -> None:
@@ -180,6 +205,7 @@ class Packed:
     ship_b: np.ndarray
     case_table: np.ndarray
     osc_table: np.ndarray
+    mem_table: np.ndarray
 
     @property
     def n_cases(self) -> int:
@@ -190,6 +216,7 @@ def pack_batch(scenarios) -> Packed:
     """Pack many scenarios; each distinct ship is precomputed once."""
     rows: list[np.ndarray] = []
     oscs: list[np.ndarray] = []
+    mems: list[np.ndarray] = []
     n_osc = 0
     index: dict[str, int] = {}
     ia, ib, cases = [], [], []
@@ -210,6 +237,11 @@ def pack_batch(scenarios) -> Packed:
             row[L.SH_OSC_COUNT] = len(osc)
             n_osc += len(osc)
             oscs.append(osc)
+            if scn.solver.radiation == "memory":
+                tab = memory_tables(ship, scn)
+                row[L.SH_MEM_START] = sum(len(t_) for t_ in mems)
+                row[L.SH_MEM_N] = tab.shape[1]
+                mems.append(tab)
             index[k] = len(rows)
             rows.append(row)
         i = index[k]
@@ -223,4 +255,18 @@ def pack_batch(scenarios) -> Packed:
     return Packed(ship_table=np.ascontiguousarray(np.array(rows).reshape(len(rows), L.N_SHIP)),
                   ship_a=np.array(ia, dtype=np.int64), ship_b=np.array(ib, dtype=np.int64),
                   case_table=np.ascontiguousarray(np.array(cases).reshape(len(cases), L.N_CASE)),
-                  osc_table=np.ascontiguousarray(np.concatenate(oscs) if oscs else np.zeros((0, L.N_OSC))))
+                  osc_table=np.ascontiguousarray(np.concatenate(oscs) if oscs else np.zeros((0, L.N_OSC))),
+                  mem_table=_stack_tables(mems))
+
+
+def _stack_tables(mems: list[np.ndarray]) -> np.ndarray:
+    """Stack the ships' retardation tables into one 2-D array, padding the rows with zeros."""
+    if not mems:
+        return np.zeros((0, 1))
+    width = max(t.shape[1] for t in mems)
+    out = np.zeros((sum(t.shape[0] for t in mems), width))
+    r = 0
+    for t in mems:
+        out[r:r + t.shape[0], :t.shape[1]] = t
+        r += t.shape[0]
+    return out

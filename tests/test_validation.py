@@ -61,8 +61,6 @@ CASES = [
     ("missing format", sub(r"^format = 1\n", ""), "format", "missing"),
     ("wrong format", sub(r"^format = 1", "format = 2"), "format", "one of 1"),
     ("bad radiation", sub(r'^radiation = "constant"', 'radiation = "magic"'), "solver.radiation", "one of"),
-    ("memory not yet", sub(r'^radiation = "constant"', 'radiation = "memory"'), "solver.radiation",
-     "not available"),
     ("non-physical block coefficient", sub(r"^mass = 25.72", "mass = 60.0"), "striking.mass", "block coefficient"),
     ("unstable ship", sub(r"^kg = 0.07", "kg = 0.115"), "striking.kg", "unstable"),
     ("gyradius list", sub(r"^gyradius = \[0.089, 0.57, 0.57\]", "gyradius = [0.089, 0.57]"), "striking.gyradius",

@@ -23,9 +23,10 @@ from ._jit import jit
 from .complementary import (beam_energy, beam_rhs, max_wave_ratio, slosh_energies, slosh_rhs,
                             slosh_wrench)
 from .contact import VIRGIN, contact_eval
+from .radiation import memory_force
 from .hydro import drag_wrench, restoring_wrench
 from .integrator import N_STAGES, dp5_error_norm, dp5_solution, dp5_stage_state
-from .layout import (CD_ACTIVE, CD_VISITED, OUT_ACTIVE, OUT_COLUMNS, BEAM_P, BEAM_PD, GG_PHI_C, OUT_MAX_BEND, OUT_MAX_WAVE, SH_BEAM_L, SH_BEAM_ON,
+from .layout import (HF_RAD_A, HF_RAD_B, CD_ACTIVE, CD_VISITED, OUT_ACTIVE, OUT_COLUMNS, BEAM_P, BEAM_PD, GG_PHI_C, OUT_MAX_BEND, OUT_MAX_WAVE, SH_BEAM_L, SH_BEAM_ON,
                      SH_BEAM_X0, SH_LCG, SH_OSC_COUNT, STATUS_SLOSH_ROOF, TS_BEAM_P, TS_BEAM_PD, TS_BEND_DEFL,
                      TS_V_MID, TS_WAVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX, CD_MX, CD_NSUM,
                      CD_GRID_OUT, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VN, CP_ANGLE, CP_DRAG,
@@ -154,7 +155,8 @@ def mode_shape(x, length):
 
 @jit
 def collision_rhs(y, dydt, sa, sb, cp, osc, gg, grid, held, diag, Rs, vec, wk):
-    """dy/dt of the coupled system (both ships, bending mode, sloshing masses, work accumulators)."""
+    """dy/dt of the coupled system (both ships, bending mode, sloshing masses, work accumulators).
+    The contact (in "step" mode), drag and radiation memory forces are the held ones."""
     if cp[CP_STAGE_CONTACT] > 0.5:
         contact_eval(y, sa, sb, cp, gg, grid, False, held[HF_VREG], Rs, vec, held, diag)
     RA = Rs[0]
@@ -179,8 +181,8 @@ def collision_rhs(y, dydt, sa, sb, cp, osc, gg, grid, held, diag, Rs, vec, wk):
     slosh_wrench(osc, sa, y, o_osc_a, sloA)
     slosh_wrench(osc, sb, y, o_osc_b, sloB)
     for i in range(6):
-        totA[i] = held[HF_CONTACT_A + i] + held[HF_DRAG_A + i] + restA[i] + sloA[i]
-        totB[i] = held[HF_CONTACT_B + i] + held[HF_DRAG_B + i] + restB[i] + sloB[i]
+        totA[i] = held[HF_CONTACT_A + i] + held[HF_DRAG_A + i] + restA[i] + sloA[i] + held[HF_RAD_A + i]
+        totB[i] = held[HF_CONTACT_B + i] + held[HF_DRAG_B + i] + restB[i] + sloB[i] + held[HF_RAD_B + i]
     ship_rhs(sa, y, ST_A, totA, RA, dydt)
     ship_rhs(sb, y, ST_B, totB, RB, dydt)
     damp = slosh_rhs(osc, sa, y, ST_A, o_osc_a, dydt) + slosh_rhs(osc, sb, y, ST_B, o_osc_b, dydt)
@@ -195,8 +197,8 @@ def collision_rhs(y, dydt, sa, sb, cp, osc, gg, grid, held, diag, Rs, vec, wk):
     dydt[W_DRAG_B] = -wrench_power(held[HF_DRAG_B:HF_DRAG_B + 6], y, ST_B)
     dydt[W_REST_A] = -wrench_power(restA, y, ST_A)
     dydt[W_REST_B] = -wrench_power(restB, y, ST_B)
-    dydt[W_RAD_A] = 0.0
-    dydt[W_RAD_B] = 0.0
+    dydt[W_RAD_A] = -wrench_power(held[HF_RAD_A:HF_RAD_A + 6], y, ST_A)
+    dydt[W_RAD_B] = -wrench_power(held[HF_RAD_B:HF_RAD_B + 6], y, ST_B)
     dydt[W_SLOSH] = damp
     dydt[W_BEND] = beam_damp
 
@@ -331,10 +333,11 @@ def _record_ts(ts, row, t, y, sa, sb, osc, gg, diag, bal, wave):
 
 
 @jit
-def simulate_case(sa, sb, cp, osc, out, path, ts):
+def simulate_case(sa, sb, cp, osc, mem, out, path, ts):
     """Simulate one case; fill ``out`` (N_OUT), ``path`` (PATH_N × 2) and up to ``ts.shape[0]``
     rows of ``ts`` (N_TS columns; pass a 0-row array for none).  ``osc`` is the oscillator table
-    the ships' SH_OSC_* slots point into.  Returns the status code."""
+    the ships' SH_OSC_* slots point into, ``mem`` the retardation tables of their SH_MEM_* slots
+    (radiation = "memory").  Returns the status code."""
     n_max = int(cp[CP_N_STEPS])
     dt = cp[CP_DT]
     n_state = N_STATE + 2 * (int(sa[SH_OSC_COUNT]) + int(sb[SH_OSC_COUNT]))
@@ -349,6 +352,7 @@ def simulate_case(sa, sb, cp, osc, out, path, ts):
     vec = np.zeros(32)
     wk = np.zeros(40)
     hist = np.empty((n_max + 1, 4))
+    vh = np.zeros((2, 6, n_max + 1))          # velocity history for the radiation memory
     initial_state(sa, sb, cp, y)
     nu, nw = grid_geometry(sa, sb, cp, gg)
     grid = np.full((nu, nw), VIRGIN)
@@ -388,6 +392,11 @@ def simulate_case(sa, sb, cp, osc, out, path, ts):
         t = n * dt
         n_done = n
         held[HF_VREG] = friction_vreg(y, sa, sb, cp, diag, Rs, vec, wk[0:6])
+        for i in range(6):
+            vh[0, i, n] = y[ST_A + S_NU + i]
+            vh[1, i, n] = y[ST_B + S_NU + i]
+        memory_force(mem, sa, vh, 0, n, dt, held[HF_RAD_A:HF_RAD_A + 6])
+        memory_force(mem, sb, vh, 1, n, dt, held[HF_RAD_B:HF_RAD_B + 6])
         contact_eval(y, sa, sb, cp, gg, grid, True, held[HF_VREG], Rs, vec, held, diag)
         if drag_on:
             drag_wrench(sa, y, ST_A, rho, nuv, held[HF_DRAG_A:HF_DRAG_A + 6])

@@ -10,6 +10,8 @@ Packed inputs of a batch (built by ``collsim.pack``, read by ``simulate_batch``)
     ship_b      int64[n_cases]             row of ship_table for the struck ship B
     osc_table   float64[n_osc, N_OSC]      sloshing oscillators of all distinct ships; a ship's rows
                                            are SH_OSC_START .. + SH_OSC_COUNT
+    mem_table   float64[n_rows, n_k]       retardation functions K_ij(k·Δt) (radiation = "memory"):
+                                           N_MEM_PAIRS rows per ship from SH_MEM_START, SH_MEM_N used
 
 Outputs::
 
@@ -70,7 +72,12 @@ SH_BEAM_ZETA = _s.take()    # damping ratio
 SH_BEAM_MSTAR = _s.take()   # modal mass μL [kg]
 SH_BEAM_X0 = _s.take()      # beam coordinate (from the aft end) of the COG [m]
 SH_BEAM_L = _s.take()       # beam length [m]
+SH_MEM_START = _s.take()    # first row of this ship's retardation tables in the memory table
+SH_MEM_N = _s.take()        # samples per table (K at k·Δt, k = 0 … N−1); 0: no memory term
 N_SHIP = _s.n
+#: DOF pairs (0-based) of the retardation tables, in table order; couplings are symmetric
+MEM_PAIRS = ((1, 1), (2, 2), (3, 3), (4, 4), (5, 5), (1, 3), (1, 5), (3, 5), (2, 4))
+N_MEM_PAIRS = 9
 
 # ---------------------------------------------------------------- sloshing oscillator table
 # one row per oscillating mass (Graham & Rodriguez): tank × direction × mode, grouped by ship
@@ -143,6 +150,8 @@ HF_FRICTION_B = _s.take(6)
 HF_DRAG_A = _s.take(6)      # drag wrench on A
 HF_DRAG_B = _s.take(6)
 HF_VREG = _s.take()         # friction regularisation speed [m/s]
+HF_RAD_A = _s.take(6)       # radiation memory force on A, −∫K(t−τ)ν(τ)dτ, body frame (held)
+HF_RAD_B = _s.take(6)
 N_HELD = _s.n
 
 # ---------------------------------------------------------------- contact diagnostics

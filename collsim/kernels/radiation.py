@@ -10,7 +10,13 @@ Two evaluations of the same convolution:
 
 A single mode is written here (one DOF pair); the ship's 6×6 memory is a sum of such terms.
 """
+import numpy as np
+
 from ._jit import jit
+from .layout import MEM_PAIRS, N_MEM_PAIRS, SH_MEM_N, SH_MEM_START
+
+MEM_I = np.array([p[0] for p in MEM_PAIRS], dtype=np.int64)
+MEM_J = np.array([p[1] for p in MEM_PAIRS], dtype=np.int64)
 
 
 @jit
@@ -42,3 +48,32 @@ def convolution(k_tab, v_hist, n, dt):
     for k in range(1, n):
         acc += k_tab[n - k] * v_hist[k]
     return acc * dt
+
+
+@jit
+def memory_force(mem, row, vh, s, n, dt, out):
+    """Radiation memory force −μ on a ship (body frame) at step n by direct convolution of the
+    ship's velocity history ``vh[s, :, 0..n]`` with its retardation tables (trapezoidal rule; the
+    history older than the tables' length is dropped: K has decayed there).  Couplings K_ij = K_ji."""
+    for i in range(6):
+        out[i] = 0.0
+    nk = int(row[SH_MEM_N])
+    if nk == 0 or n == 0:
+        return
+    start = int(row[SH_MEM_START])
+    m = min(n, nk - 1)                       # lags 0 … m
+    for p in range(N_MEM_PAIRS):
+        i = MEM_I[p]
+        j = MEM_J[p]
+        tab = mem[start + p]
+        acc_ij = 0.0                          # ∫K_ij ν_j
+        acc_ji = 0.0                          # ∫K_ji ν_i (couplings only)
+        for q in range(m + 1):
+            k = n - q
+            w = 0.5 if (q == 0 or q == m) else 1.0
+            acc_ij += w * tab[q] * vh[s, j, k]
+            if i != j:
+                acc_ji += w * tab[q] * vh[s, i, k]
+        out[i] -= acc_ij * dt
+        if i != j:
+            out[j] -= acc_ji * dt

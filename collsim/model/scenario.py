@@ -72,9 +72,6 @@ class Solver:
 
     def __post_init__(self):
         check(self)
-        if self.radiation == "memory":
-            raise ScenarioError(f"{self.key}.radiation", "frequency-dependent radiation ('memory') is not "
-                                "available in this version yet", self.radiation, "'constant' or 'none'")
 
 
 @MODEL
