@@ -123,7 +123,7 @@ def main(argv=None) -> int:
     cores = numba.config.NUMBA_NUM_THREADS
     print(f"collsim {collsim.__version__} benchmarks on {res['machine']['cpu']} ({cores} cores), "
           f"{'quick' if q else 'full'} run, medians of {reps}")
-    print(f"default case: {BASE.name}, radiation '{scn.solver.radiation}' (memory radiation is not available yet), "
+    print(f"default case: {BASE.name}, radiation '{scn.solver.radiation}' (and 'memory' for one line), "
           f"friction, drag, restoring, {scn.solver.contact_elements} contact elements, dt = {scn.time_step:.4g} s")
 
     # --- compile and first call
@@ -146,6 +146,7 @@ def main(argv=None) -> int:
     batch = cases(scn, n)
     t_all = kernel_time(batch, cores, reps)
     t_one = kernel_time(batch, 1, reps)
+    t_mem = kernel_time(cases(scn, n, **{"solver.radiation": "memory"}), cores, reps)
     ref_scns = batch[: (2 if q else 5)]
     for s in ref_scns[:1]:
         r = ReferenceCase(s).run()
@@ -154,12 +155,14 @@ def main(argv=None) -> int:
                                       "max_penetration_rel": r["max_penetration"] / k.penetration.max_penetration[0] - 1}
     t_ref = statistics.median(median_time(lambda s=s: ReferenceCase(s).run(), 1) for s in ref_scns)
     res["throughput"] = {"cases": n, "all_cores_cases_per_s": n / t_all, "one_core_cases_per_s": n / t_one,
+                         "all_cores_memory_cases_per_s": n / t_mem,
                          "reference_cases_per_s": 1 / t_ref, "speedup_one_core_vs_reference": t_ref / (t_one / n),
                          "parallel_speedup": t_one / t_all}
     tp = res["throughput"]
     print(f"\n{'throughput':40}{'cases/s':>12}")
     print(f"{'kernel, all ' + str(cores) + ' cores':40}{tp['all_cores_cases_per_s']:12.1f}   (target >= 200)")
     print(f"{'kernel, one core':40}{tp['one_core_cases_per_s']:12.1f}")
+    print(f"{'kernel, all cores, radiation memory':40}{tp['all_cores_memory_cases_per_s']:12.1f}   (direct convolution)")
     print(f"{'reference (scipy RK45 + NumPy), one core':40}{tp['reference_cases_per_s']:12.2f}")
     print(f"{'kernel / reference, one core':40}{tp['speedup_one_core_vs_reference']:11.0f}×   (target >= 50×)")
     print(f"{'parallel speed-up':40}{tp['parallel_speedup']:11.2f}×")
