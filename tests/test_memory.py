@@ -48,3 +48,77 @@ def test_memory_mode_balances_energy_and_reports_the_damping_work(name):
           f"(thesis: about 10 % symmetric, 17 % non-symmetric); deformation energy memory {e.deformation_energy:.4f} J "
           f"vs constant {const.deformation_energy:.4f} J ({100 * (e.deformation_energy / const.deformation_energy - 1):+.1f} %, "
           f"thesis: about 5 %)")
+
+
+def test_free_heave_decay_with_memory_follows_the_frequency_domain_coefficients():
+    """A struck model released 2 mm out of equilibrium in heave, memory radiation only: it oscillates
+    near ω_n = sqrt(C33/(m + A33(ω_n))) and decays near ζ = B33(ω_n)/(2(m + A33)ω_n).  Approximate
+    (the coefficients vary across the decaying transient's spectrum): 7 % in ω, 20 % in ζ."""
+    import math
+
+    import numba
+
+    from collsim.hydro.strip import hull_hydro
+    from collsim.kernels.hydro import restoring_wrench
+    from collsim.kernels.integrator import N_STAGES, dp5_solution, dp5_stage_state
+    from collsim.kernels.rigid_body import ship_rhs, ship_rotation
+
+    @numba.njit
+    def decay(row, mem, y0, dt, n):
+        y = y0.copy()
+        K = np.zeros((N_STAGES, 12))
+        ytmp = np.zeros(12)
+        ynew = np.zeros(12)
+        R = np.zeros((3, 3))
+        rest = np.zeros(6)
+        tot = np.zeros(6)
+        mu = np.zeros(6)
+        vh = np.zeros((2, 6, n + 1))
+        out = np.zeros(n + 1)
+        for k in range(n + 1):
+            out[k] = y[2]
+            for i in range(6):
+                vh[0, i, k] = y[6 + i]
+            memory_force(mem, row, vh, 0, k, dt, mu)          # held over the step, as in the kernel
+            if k == n:
+                break
+            for s in range(6):
+                if s == 0:
+                    ytmp[:] = y
+                else:
+                    dp5_stage_state(y, K, s, dt, ytmp)
+                ship_rotation(ytmp, 0, R)
+                restoring_wrench(row, ytmp, 0, R, rest)
+                for i in range(6):
+                    tot[i] = rest[i] + mu[i]
+                ship_rhs(row, ytmp, 0, tot, R, K[s])
+            dp5_solution(y, K, dt, ynew)
+            y[:] = ynew
+        return out
+
+    scn = collsim.load_scenario(SCENARIOS / "model_scale_symmetric.toml").replace(
+        **{"solver.radiation": "memory", "solver.max_duration": 8.0})
+    p = pack_batch([scn])
+    row = p.ship_table[p.ship_b[0]]
+    dt = scn.time_step
+    z_eq = row[L.SH_KG] - row[L.SH_T]
+    y0 = np.zeros(12)
+    y0[2] = z_eq + 2e-3
+    z = decay(row, p.mem_table, y0, dt, int(6.0 / dt)) - z_eq
+    idx = np.where((z[:-1] < 0) & (z[1:] >= 0))[0]
+    tc = (idx + (-z[idx]) / (z[idx + 1] - z[idx])) * dt
+    wd = 2 * math.pi / np.mean(np.diff(tc[:3]))
+    peaks = [z[a:b].max() for a, b in zip(idx[:-1], idx[1:])]
+    delta = math.log(peaks[0] / peaks[1])
+    zeta_m = delta / math.sqrt(4 * math.pi ** 2 + delta ** 2)
+    h = hull_hydro(scn.struck, scn.environment.water_density, scn.environment.gravity)
+    m, c33 = scn.struck.mass, row[L.SH_C33]
+    w = 7.0
+    for _ in range(50):
+        a = np.interp(w, h.omega, h.A[:, 2, 2])
+        w = math.sqrt(c33 / (m + a))
+    zeta = np.interp(w, h.omega, h.B[:, 2, 2]) / (2 * (m + a) * w)
+    wn_m = wd / math.sqrt(1 - zeta_m ** 2)
+    print(f"\nheave decay with memory: ω_n {wn_m:.3f} (frequency domain {w:.3f}), ζ {zeta_m:.3f} ({zeta:.3f})")
+    assert wn_m == pytest.approx(w, rel=0.07)
+    assert zeta_m == pytest.approx(zeta, rel=0.20)
