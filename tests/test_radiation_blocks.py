@@ -128,3 +128,26 @@ def test_state_space_fit_recovers_the_analytic_pair_and_fits_sway():
         print(f"state-space fit, mode {i + 1}{i + 1}, order 4: {100 * fit.error:.1f} % RMS")
         assert fit.error < 0.05
         assert np.all(np.linalg.eigvals(fit.A).real < 0)
+
+
+def test_time_domain_fit_follows_every_mode_of_the_model_hull():
+    import collsim
+    from collsim.hydro.statespace import fit_retardation
+    from collsim.hydro.strip import hull_hydro
+    from helpers import BASE
+
+    # the analytic pair: one complex pole pair, recovered
+    t = np.linspace(0.0, 30.0, 3001)
+    ss = fit_retardation(t, k_exact(t), order=2)
+    assert ss.error < 1e-6
+    np.testing.assert_allclose(sorted(np.linalg.eigvals(ss.A).imag), [-C, C], rtol=1e-5)
+    h = hull_hydro(collsim.load_scenario(BASE).struck, 1000.0, 9.81)
+    tg = h.time_grid()
+    K = h.retardation(tg)
+    for i, j in ((1, 1), (2, 2), (3, 3), (5, 5), (1, 3)):
+        fit = fit_retardation(tg, K[:, i, j], order=4)
+        kiw = h.B[:, i, j] + 1j * h.omega * (h.A[:, i, j] - h.A_inf[i, j])
+        freq_err = np.sqrt(np.mean(np.abs(fit.response(h.omega) - kiw) ** 2)) / np.max(np.abs(kiw))
+        print(f"time-domain fit {i + 1}{j + 1}, order 4: K(t) {100 * fit.error:.2f} %, K(iω) {100 * freq_err:.2f} %")
+        assert np.all(np.linalg.eigvals(fit.A).real < 0)
+        assert freq_err < 0.05
