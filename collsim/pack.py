@@ -41,7 +41,8 @@ def ship_key(ship: Ship, scenario: Scenario) -> str:
     blob = json.dumps({"ship": to_mapping(ship), "env": to_mapping(scenario.environment),
                        "radiation": sol.radiation, "sloshing": sol.sloshing, "hull_bending": sol.hull_bending,
                        # the memory tables are sampled at the time step, up to the duration
-                       "memory_grid": [scenario.time_step, scenario.max_duration] if sol.radiation == "memory" else None},
+                       "memory_grid": ([scenario.time_step, scenario.max_duration, sol.memory_method]
+                                       if sol.radiation == "memory" else None)},
                       sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()
 
@@ -141,6 +142,43 @@ def pack_ship(ship: Ship, scenario: Scenario, osc: np.ndarray | None = None) -> 
     return row
 
 
+#: order of the state-space fit of each retardation function (2 complex pole pairs)
+MEMORY_ORDER = 4
+
+
+def memory_blocks(ship: Ship, scenario: Scenario) -> np.ndarray:
+    """State-space memory blocks (layout SS_*) of the ship's retardation functions, fitted in the
+    time domain (``collsim.hydro.statespace.fit_retardation``)."""
+    from .hydro.statespace import fit_retardation
+
+    env = scenario.environment
+    hh = hull_hydro(ship, env.water_density, env.gravity)
+    t = hh.time_grid()
+    k = hh.retardation(t)
+    rows = []
+    for i, j in L.MEM_PAIRS:
+        if not np.any(k[:, i, j]):
+            continue
+        fit = fit_retardation(t, k[:, i, j], order=MEMORY_ORDER)
+        r = 0
+        while r < len(fit.B):
+            size = 2 if (r + 1 < len(fit.B) and fit.A[r, r + 1] != 0.0) else 1
+            for out_dof, in_dof in ({(i, j), (j, i)}):
+                blk = np.zeros(L.N_SS)
+                blk[L.SS_OUT], blk[L.SS_IN], blk[L.SS_SIZE] = out_dof, in_dof, size
+                if size == 2:
+                    blk[L.SS_A:L.SS_A + 4] = fit.A[r:r + 2, r:r + 2].ravel()
+                    blk[L.SS_B:L.SS_B + 2] = fit.B[r:r + 2]
+                    blk[L.SS_C:L.SS_C + 2] = fit.C[r:r + 2]
+                else:
+                    blk[L.SS_A] = fit.A[r, r]
+                    blk[L.SS_B] = fit.B[r]
+                    blk[L.SS_C] = fit.C[r]
+                rows.append(blk)
+            r += size
+    return np.array(rows).reshape(len(rows), L.N_SS)
+
+
 def memory_tables(ship: Ship, scenario: Scenario) -> np.ndarray:
     """(N_MEM_PAIRS, N) retardation functions K_ij(k·Δt) of the ship, up to the shorter of the
     coefficients' decay time and the case's duration (radiation = "memory")."""
@@ -206,6 +244,7 @@ class Packed:
     case_table: np.ndarray
     osc_table: np.ndarray
     mem_table: np.ndarray
+    ss_table: np.ndarray
 
     @property
     def n_cases(self) -> int:
@@ -217,6 +256,7 @@ def pack_batch(scenarios) -> Packed:
     rows: list[np.ndarray] = []
     oscs: list[np.ndarray] = []
     mems: list[np.ndarray] = []
+    sss: list[np.ndarray] = []
     n_osc = 0
     index: dict[str, int] = {}
     ia, ib, cases = [], [], []
@@ -237,11 +277,17 @@ def pack_batch(scenarios) -> Packed:
             row[L.SH_OSC_COUNT] = len(osc)
             n_osc += len(osc)
             oscs.append(osc)
-            if scn.solver.radiation == "memory":
+            if scn.solver.radiation == "memory" and scn.solver.memory_method == "convolution":
                 tab = memory_tables(ship, scn)
                 row[L.SH_MEM_START] = sum(len(t_) for t_ in mems)
                 row[L.SH_MEM_N] = tab.shape[1]
                 mems.append(tab)
+            elif scn.solver.radiation == "memory":
+                blocks = memory_blocks(ship, scn)
+                row[L.SH_SS_START] = sum(len(b_) for b_ in sss)
+                row[L.SH_SS_COUNT] = len(blocks)
+                row[L.SH_SS_STATES] = blocks[:, L.SS_SIZE].sum() if len(blocks) else 0
+                sss.append(blocks)
             index[k] = len(rows)
             rows.append(row)
         i = index[k]
@@ -256,7 +302,8 @@ def pack_batch(scenarios) -> Packed:
                   ship_a=np.array(ia, dtype=np.int64), ship_b=np.array(ib, dtype=np.int64),
                   case_table=np.ascontiguousarray(np.array(cases).reshape(len(cases), L.N_CASE)),
                   osc_table=np.ascontiguousarray(np.concatenate(oscs) if oscs else np.zeros((0, L.N_OSC))),
-                  mem_table=_stack_tables(mems))
+                  mem_table=_stack_tables(mems),
+                  ss_table=np.ascontiguousarray(np.concatenate(sss) if sss else np.zeros((0, L.N_SS))))
 
 
 def _stack_tables(mems: list[np.ndarray]) -> np.ndarray:

@@ -153,7 +153,7 @@ def _is_done(out_dir: Path, chunk: dict) -> bool:
     return chunk["state"] == "done" and all(_part(out_dir, ds, chunk["index"]).exists() for ds in DATASETS)
 
 
-def run_chunk(ship_table, ship_a, ship_b, case_table, osc_table, mem_table, parallel: bool = True):
+def run_chunk(ship_table, ship_a, ship_b, case_table, osc_table, mem_table, ss_table, parallel: bool = True):
     """Simulate a block of packed cases; returns (out, status, path)."""
     from .kernels.batch import simulate_batch, simulate_batch_serial
 
@@ -162,13 +162,13 @@ def run_chunk(ship_table, ship_a, ship_b, case_table, osc_table, mem_table, para
     status = np.zeros(n, dtype=np.int64)
     path = np.zeros((n, L.PATH_N, 2))
     fn = simulate_batch if parallel else simulate_batch_serial
-    fn(ship_table, ship_a, ship_b, np.ascontiguousarray(case_table), osc_table, mem_table, out, status, path)
+    fn(ship_table, ship_a, ship_b, np.ascontiguousarray(case_table), osc_table, mem_table, ss_table, out, status, path)
     return out, status, path
 
 
-def _dask_chunk(ship_table, ship_a, ship_b, case_table, osc_table, mem_table):
+def _dask_chunk(ship_table, ship_a, ship_b, case_table, osc_table, mem_table, ss_table):
     """Dask task: one chunk with the serial kernel (the worker's threads give the parallelism)."""
-    return run_chunk(ship_table, ship_a, ship_b, case_table, osc_table, mem_table, parallel=False)
+    return run_chunk(ship_table, ship_a, ship_b, case_table, osc_table, mem_table, ss_table, parallel=False)
 
 
 def _meta(sweep: Sweep, m: dict, chunk: dict) -> dict:
@@ -249,7 +249,8 @@ def _run_local(out_dir, pl, sweep, m, pending, packed, threads, bar):
     try:
         for chunk in pending:
             a, b, cases = _rows(packed, chunk)
-            out, status, path = run_chunk(packed.ship_table, a, b, cases, packed.osc_table, packed.mem_table)
+            out, status, path = run_chunk(packed.ship_table, a, b, cases, packed.osc_table, packed.mem_table,
+                                          packed.ss_table)
             _write_chunk(out_dir, pl, sweep, m, chunk, out, status, path)
             bar.add(chunk["stop"] - chunk["start"])
     finally:
@@ -265,7 +266,8 @@ def _run_dask(out_dir, pl, sweep, m, pending, packed, workers, scheduler, bar):
     # compile (or load from the on-disk cache) in the parent before fanning out
     first = pending[0]
     a, b, cases = _rows(packed, first)
-    run_chunk(packed.ship_table, a[:1], b[:1], cases[:1], packed.osc_table, packed.mem_table, parallel=False)
+    run_chunk(packed.ship_table, a[:1], b[:1], cases[:1], packed.osc_table, packed.mem_table, packed.ss_table,
+              parallel=False)
     cluster = None
     if scheduler:
         client = Client(scheduler)
@@ -277,10 +279,12 @@ def _run_dask(out_dir, pl, sweep, m, pending, packed, workers, scheduler, bar):
         ship_table = client.scatter(packed.ship_table, broadcast=True)
         osc_table = client.scatter(packed.osc_table, broadcast=True)
         mem_table = client.scatter(packed.mem_table, broadcast=True)
+        ss_table = client.scatter(packed.ss_table, broadcast=True)
         futures = {}
         for chunk in pending:
             a, b, cases = _rows(packed, chunk)
-            fut = client.submit(_dask_chunk, ship_table, a, b, cases, osc_table, mem_table, pure=False, retries=3,
+            fut = client.submit(_dask_chunk, ship_table, a, b, cases, osc_table, mem_table, ss_table, pure=False,
+                                retries=3,
                                 key=f"collsim-{m['sweep_hash']}-{chunk['index']}-{time.time_ns()}")
             futures[fut] = chunk
         for fut in as_completed(futures):

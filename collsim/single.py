@@ -124,7 +124,8 @@ def simulate(scenario: Scenario, *, timeseries: bool = True, case_id: int = 0) -
     ts = np.zeros((n_rows, L.N_TS))
     sa = packed.ship_table[packed.ship_a[0]]
     sb = packed.ship_table[packed.ship_b[0]]
-    code = simulate_case(sa, sb, packed.case_table[0], packed.osc_table, packed.mem_table, out, path, ts)
+    code = simulate_case(sa, sb, packed.case_table[0], packed.osc_table, packed.mem_table, packed.ss_table, out,
+                         path, ts)
     ts = ts[: int(out[L.OUT_TS_ROWS])]
     meta = _meta(scenario)
     status = np.array([code])

@@ -11,7 +11,8 @@ from helpers import SCENARIOS
 
 
 def test_kernel_memory_force_is_the_convolution_of_each_pair():
-    scn = collsim.load_scenario(SCENARIOS / "model_scale_oblique_60.toml").replace(**{"solver.radiation": "memory"})
+    scn = collsim.load_scenario(SCENARIOS / "model_scale_oblique_60.toml").replace(
+        **{"solver.radiation": "memory", "solver.memory_method": "convolution"})
     p = pack_batch([scn])
     row = p.ship_table[p.ship_b[0]]
     n = 40
@@ -97,7 +98,7 @@ def test_free_heave_decay_with_memory_follows_the_frequency_domain_coefficients(
         return out
 
     scn = collsim.load_scenario(SCENARIOS / "model_scale_symmetric.toml").replace(
-        **{"solver.radiation": "memory", "solver.max_duration": 8.0})
+        **{"solver.radiation": "memory", "solver.memory_method": "convolution", "solver.max_duration": 8.0})
     p = pack_batch([scn])
     row = p.ship_table[p.ship_b[0]]
     dt = scn.time_step
@@ -122,3 +123,20 @@ def test_free_heave_decay_with_memory_follows_the_frequency_domain_coefficients(
     print(f"\nheave decay with memory: ω_n {wn_m:.3f} (frequency domain {w:.3f}), ζ {zeta_m:.3f} ({zeta:.3f})")
     assert wn_m == pytest.approx(w, rel=0.07)
     assert zeta_m == pytest.approx(zeta, rel=0.20)
+
+
+def test_state_space_and_convolution_give_the_same_energies():
+    scn = collsim.load_scenario(SCENARIOS / "model_scale_oblique_60.toml").replace(**{"solver.radiation": "memory"})
+    res = {}
+    for method in ("state_space", "convolution"):
+        r = collsim.simulate(scn.replace(**{"solver.memory_method": method}), timeseries=False)
+        e = r.energy.iloc[0]
+        res[method] = (e.deformation_energy, e.radiation_damping_work_striking + e.radiation_damping_work_struck,
+                       e.max_energy_balance_error)
+    print(f"\nstate space: E_def {res['state_space'][0]:.5f} J, W_K {res['state_space'][1]:.5f} J; "
+          f"convolution: E_def {res['convolution'][0]:.5f} J, W_K {res['convolution'][1]:.5f} J")
+    assert res["state_space"][0] == pytest.approx(res["convolution"][0], rel=0.005)
+    assert res["state_space"][1] == pytest.approx(res["convolution"][1], rel=0.03)
+    assert res["state_space"][2] < 0.005 and res["convolution"][2] < 0.005
+    p = pack_batch([scn])
+    assert p.ship_table[p.ship_a[0], L.SH_SS_COUNT] > 0 and p.ship_table[p.ship_a[0], L.SH_MEM_N] == 0

@@ -23,10 +23,10 @@ from ._jit import jit
 from .complementary import (beam_energy, beam_rhs, max_wave_ratio, slosh_energies, slosh_rhs,
                             slosh_wrench)
 from .contact import VIRGIN, contact_eval
-from .radiation import memory_force
+from .radiation import memory_force, ss_memory_force, ss_memory_rhs
 from .hydro import drag_wrench, restoring_wrench
 from .integrator import N_STAGES, dp5_error_norm, dp5_solution, dp5_stage_state
-from .layout import (HF_RAD_A, HF_RAD_B, CD_ACTIVE, CD_VISITED, OUT_ACTIVE, OUT_COLUMNS, BEAM_P, BEAM_PD, GG_PHI_C, OUT_MAX_BEND, OUT_MAX_WAVE, SH_BEAM_L, SH_BEAM_ON,
+from .layout import (SH_SS_COUNT, SH_SS_STATES, HF_RAD_A, HF_RAD_B, CD_ACTIVE, CD_VISITED, OUT_ACTIVE, OUT_COLUMNS, BEAM_P, BEAM_PD, GG_PHI_C, OUT_MAX_BEND, OUT_MAX_WAVE, SH_BEAM_L, SH_BEAM_ON,
                      SH_BEAM_X0, SH_LCG, SH_OSC_COUNT, STATUS_SLOSH_ROOF, TS_BEAM_P, TS_BEAM_PD, TS_BEND_DEFL,
                      TS_V_MID, TS_WAVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX, CD_MX, CD_NSUM,
                      CD_GRID_OUT, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VN, CP_ANGLE, CP_DRAG,
@@ -154,7 +154,7 @@ def mode_shape(x, length):
 
 
 @jit
-def collision_rhs(y, dydt, sa, sb, cp, osc, gg, grid, held, diag, Rs, vec, wk):
+def collision_rhs(y, dydt, sa, sb, cp, osc, ss, gg, grid, held, diag, Rs, vec, wk):
     """dy/dt of the coupled system (both ships, bending mode, sloshing masses, work accumulators).
     The contact (in "step" mode), drag and radiation memory forces are the held ones."""
     if cp[CP_STAGE_CONTACT] > 0.5:
@@ -186,6 +186,10 @@ def collision_rhs(y, dydt, sa, sb, cp, osc, gg, grid, held, diag, Rs, vec, wk):
     ship_rhs(sa, y, ST_A, totA, RA, dydt)
     ship_rhs(sb, y, ST_B, totB, RB, dydt)
     damp = slosh_rhs(osc, sa, y, ST_A, o_osc_a, dydt) + slosh_rhs(osc, sb, y, ST_B, o_osc_b, dydt)
+    o_ss_a = o_osc_b + 2 * int(sb[SH_OSC_COUNT])
+    o_ss_b = o_ss_a + int(sa[SH_SS_STATES])
+    ss_memory_rhs(ss, sa, y, ST_A, o_ss_a, dydt)
+    ss_memory_rhs(ss, sb, y, ST_B, o_ss_b, dydt)
     q_force = gg[GG_PHI_C] * held[HF_CONTACT_B + 1]         # generalised force on the bending mode
     beam_damp = beam_rhs(sb, y, q_force, dydt)
     dydt[W_CONTACT] = -(wrench_power(held[HF_CONTACT_A:HF_CONTACT_A + 6], y, ST_A)
@@ -204,14 +208,14 @@ def collision_rhs(y, dydt, sa, sb, cp, osc, gg, grid, held, diag, Rs, vec, wk):
 
 
 @jit
-def collision_step(y, h, K, ytmp, ynew, sa, sb, cp, osc, gg, grid, held, diag, Rs, vec, wk):
+def collision_step(y, h, K, ytmp, ynew, sa, sb, cp, osc, ss, gg, grid, held, diag, Rs, vec, wk):
     """One DP5 step of size h from y into ynew; returns the scaled embedded error norm."""
-    collision_rhs(y, K[0], sa, sb, cp, osc, gg, grid, held, diag, Rs, vec, wk)
+    collision_rhs(y, K[0], sa, sb, cp, osc, ss, gg, grid, held, diag, Rs, vec, wk)
     for s in range(1, 6):
         dp5_stage_state(y, K, s, h, ytmp)
-        collision_rhs(ytmp, K[s], sa, sb, cp, osc, gg, grid, held, diag, Rs, vec, wk)
+        collision_rhs(ytmp, K[s], sa, sb, cp, osc, ss, gg, grid, held, diag, Rs, vec, wk)
     dp5_solution(y, K, h, ynew)
-    collision_rhs(ynew, K[N_STAGES - 1], sa, sb, cp, osc, gg, grid, held, diag, Rs, vec, wk)
+    collision_rhs(ynew, K[N_STAGES - 1], sa, sb, cp, osc, ss, gg, grid, held, diag, Rs, vec, wk)
     return dp5_error_norm(K, h, y, ynew, N_ERR_STATE)
 
 
@@ -333,14 +337,18 @@ def _record_ts(ts, row, t, y, sa, sb, osc, gg, diag, bal, wave):
 
 
 @jit
-def simulate_case(sa, sb, cp, osc, mem, out, path, ts):
+def simulate_case(sa, sb, cp, osc, mem, ss, out, path, ts):
     """Simulate one case; fill ``out`` (N_OUT), ``path`` (PATH_N × 2) and up to ``ts.shape[0]``
     rows of ``ts`` (N_TS columns; pass a 0-row array for none).  ``osc`` is the oscillator table
     the ships' SH_OSC_* slots point into, ``mem`` the retardation tables of their SH_MEM_* slots
-    (radiation = "memory").  Returns the status code."""
+    (radiation = "memory", convolution) and ``ss`` the state-space memory blocks of their SH_SS_*
+    slots (radiation = "memory", state space).  Returns the status code."""
     n_max = int(cp[CP_N_STEPS])
     dt = cp[CP_DT]
-    n_state = N_STATE + 2 * (int(sa[SH_OSC_COUNT]) + int(sb[SH_OSC_COUNT]))
+    n_state = (N_STATE + 2 * (int(sa[SH_OSC_COUNT]) + int(sb[SH_OSC_COUNT])) + int(sa[SH_SS_STATES])
+               + int(sb[SH_SS_STATES]))
+    o_ss_a = N_STATE + 2 * (int(sa[SH_OSC_COUNT]) + int(sb[SH_OSC_COUNT]))
+    o_ss_b = o_ss_a + int(sa[SH_SS_STATES])
     y = np.zeros(n_state)
     ynew = np.zeros(n_state)
     ytmp = np.zeros(n_state)
@@ -395,8 +403,14 @@ def simulate_case(sa, sb, cp, osc, mem, out, path, ts):
         for i in range(6):
             vh[0, i, n] = y[ST_A + S_NU + i]
             vh[1, i, n] = y[ST_B + S_NU + i]
-        memory_force(mem, sa, vh, 0, n, dt, held[HF_RAD_A:HF_RAD_A + 6])
-        memory_force(mem, sb, vh, 1, n, dt, held[HF_RAD_B:HF_RAD_B + 6])
+        if sa[SH_SS_COUNT] > 0.5:
+            ss_memory_force(ss, sa, y, o_ss_a, held[HF_RAD_A:HF_RAD_A + 6])
+        else:
+            memory_force(mem, sa, vh, 0, n, dt, held[HF_RAD_A:HF_RAD_A + 6])
+        if sb[SH_SS_COUNT] > 0.5:
+            ss_memory_force(ss, sb, y, o_ss_b, held[HF_RAD_B:HF_RAD_B + 6])
+        else:
+            memory_force(mem, sb, vh, 1, n, dt, held[HF_RAD_B:HF_RAD_B + 6])
         contact_eval(y, sa, sb, cp, gg, grid, True, held[HF_VREG], Rs, vec, held, diag)
         if drag_on:
             drag_wrench(sa, y, ST_A, rho, nuv, held[HF_DRAG_A:HF_DRAG_A + 6])
@@ -448,7 +462,7 @@ def simulate_case(sa, sb, cp, osc, mem, out, path, ts):
         if n == n_max:
             status = STATUS_MAX_DURATION if started else STATUS_NO_CONTACT
             break
-        err = collision_step(y, dt, K, ytmp, ynew, sa, sb, cp, osc, gg, grid, held, diag, Rs, vec, wk)
+        err = collision_step(y, dt, K, ytmp, ynew, sa, sb, cp, osc, ss, gg, grid, held, diag, Rs, vec, wk)
         finite = True
         for i in range(n_state):
             if not math.isfinite(ynew[i]):

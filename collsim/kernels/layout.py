@@ -73,7 +73,10 @@ SH_BEAM_MSTAR = _s.take()   # modal mass μL [kg]
 SH_BEAM_X0 = _s.take()      # beam coordinate (from the aft end) of the COG [m]
 SH_BEAM_L = _s.take()       # beam length [m]
 SH_MEM_START = _s.take()    # first row of this ship's retardation tables in the memory table
-SH_MEM_N = _s.take()        # samples per table (K at k·Δt, k = 0 … N−1); 0: no memory term
+SH_MEM_N = _s.take()        # samples per table (K at k·Δt, k = 0 … N−1); 0: no convolution
+SH_SS_START = _s.take()     # first row of this ship's state-space memory blocks in the block table
+SH_SS_COUNT = _s.take()     # number of blocks (0: no state-space memory)
+SH_SS_STATES = _s.take()    # number of states of those blocks
 N_SHIP = _s.n
 #: DOF pairs (0-based) of the retardation tables, in table order; couplings are symmetric
 MEM_PAIRS = ((1, 1), (2, 2), (3, 3), (4, 4), (5, 5), (1, 3), (1, 5), (3, 5), (2, 4))
@@ -116,6 +119,18 @@ CP_N_ELEMENTS = _s.take()   # contact elements across the bulb at its usable len
 CP_SLIDE = _s.take()        # sliding allowance of the crush grid [m]
 CP_ROLL_LIMIT = _s.take()   # roll limit [rad]
 N_CASE = _s.n
+
+# ---------------------------------------------------------------- state-space memory blocks
+# one row per real block (1 or 2 states) of a fitted retardation function K_ij: input ν_j, output
+# μ_i = C·x (a coupling appears twice: i ← j and j ← i)
+_s = _Slots()
+SS_OUT = _s.take()          # DOF receiving μ (0-based)
+SS_IN = _s.take()           # DOF whose velocity drives the block
+SS_SIZE = _s.take()         # 1 or 2 states
+SS_A = _s.take(4)           # A (row-major 2×2; a11 only for size 1)
+SS_B = _s.take(2)
+SS_C = _s.take(2)
+N_SS = _s.n
 
 # ---------------------------------------------------------------- state vector
 N_SHIP_STATE = 12

@@ -13,7 +13,8 @@ A single mode is written here (one DOF pair); the ship's 6×6 memory is a sum of
 import numpy as np
 
 from ._jit import jit
-from .layout import MEM_PAIRS, N_MEM_PAIRS, SH_MEM_N, SH_MEM_START
+from .layout import (MEM_PAIRS, N_MEM_PAIRS, S_NU, SH_MEM_N, SH_MEM_START, SH_SS_COUNT, SH_SS_START, SS_A, SS_B,
+                     SS_C, SS_IN, SS_OUT, SS_SIZE)
 
 MEM_I = np.array([p[0] for p in MEM_PAIRS], dtype=np.int64)
 MEM_J = np.array([p[1] for p in MEM_PAIRS], dtype=np.int64)
@@ -77,3 +78,39 @@ def memory_force(mem, row, vh, s, n, dt, out):
         out[i] -= acc_ij * dt
         if i != j:
             out[j] -= acc_ji * dt
+
+
+@jit
+def ss_memory_rhs(ss, row, y, o, o_x, dydt):
+    """x' = A x + B ν_in for every state-space memory block of the ship (states from ``o_x``)."""
+    start = int(row[SH_SS_START])
+    r = o_x
+    for b in range(int(row[SH_SS_COUNT])):
+        blk = ss[start + b]
+        v = y[o + S_NU + int(blk[SS_IN])]
+        if blk[SS_SIZE] > 1.5:
+            x0, x1 = y[r], y[r + 1]
+            dydt[r] = blk[SS_A] * x0 + blk[SS_A + 1] * x1 + blk[SS_B] * v
+            dydt[r + 1] = blk[SS_A + 2] * x0 + blk[SS_A + 3] * x1 + blk[SS_B + 1] * v
+            r += 2
+        else:
+            dydt[r] = blk[SS_A] * y[r] + blk[SS_B] * v
+            r += 1
+
+
+@jit
+def ss_memory_force(ss, row, y, o_x, out):
+    """Memory force −μ, μ_i = Σ C·x over the ship's blocks (body frame)."""
+    for i in range(6):
+        out[i] = 0.0
+    start = int(row[SH_SS_START])
+    r = o_x
+    for b in range(int(row[SH_SS_COUNT])):
+        blk = ss[start + b]
+        i = int(blk[SS_OUT])
+        if blk[SS_SIZE] > 1.5:
+            out[i] -= blk[SS_C] * y[r] + blk[SS_C + 1] * y[r + 1]
+            r += 2
+        else:
+            out[i] -= blk[SS_C] * y[r]
+            r += 1

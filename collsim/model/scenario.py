@@ -58,6 +58,8 @@ class Solver:
     time_step: float | None = fld(None, kind=float, unit="s", rule=positive(), optional=True)
     max_duration: float | None = fld(None, kind=float, unit="s", rule=positive(), optional=True)
     radiation: str = fld("constant", kind=str, rule=one_of("memory", "constant", "none"))
+    memory_method: str = fld("state_space", kind=str, rule=one_of("state_space", "convolution"),
+                             doc="how the memory integral is evaluated (radiation = 'memory')")
     drag: bool = fld(True, kind=bool)
     restoring: bool = fld(True, kind=bool)
     sloshing: bool = fld(True, kind=bool)
