@@ -66,6 +66,7 @@ class Parameter:
     spec: dict
     values: tuple = ()             # grid axis values
     unit: str = ""
+    integer: bool = False          # an integer scenario key (values are rounded)
 
     def ppf(self, u: np.ndarray) -> np.ndarray:
         """Inverse CDF of the distribution at uniform numbers u ∈ (0, 1)."""
@@ -127,7 +128,7 @@ def _parse_parameter(key: str, spec: Any, method: str, base: dict) -> Parameter:
     if not isinstance(spec, dict):
         raise ScenarioError(path, "must be a table", spec, "{ values = [...] }, { start, stop, num } or "
                             "{ distribution = ..., ... }")
-    unit = check_swept_key(key, base, path)
+    unit, integer = check_swept_key(key, base, path)
     if "distribution" in spec:
         if method == "grid":
             raise ScenarioError(path, "a grid sweep takes axes, not distributions", spec,
@@ -155,7 +156,7 @@ def _parse_parameter(key: str, spec: Any, method: str, base: dict) -> Parameter:
             else:
                 s[name] = _num(f"{path}.{name}", v)
         _check_distribution(path, dist, s)
-        return Parameter(key=key, kind=dist, spec=s, unit=unit)
+        return Parameter(key=key, kind=dist, spec=s, unit=unit, integer=integer)
     if method != "grid":
         raise ScenarioError(path, f"a {method} sweep takes distributions", spec,
                             "{ distribution = 'uniform', low = ..., high = ... } etc.; or method = 'grid'")
@@ -165,14 +166,14 @@ def _parse_parameter(key: str, spec: Any, method: str, base: dict) -> Parameter:
         vals = spec["values"]
         if not isinstance(vals, list) or not vals:
             raise ScenarioError(f"{path}.values", "must be a non-empty list of numbers", vals)
-        return Parameter(key=key, kind="axis", spec={"values": vals}, unit=unit,
+        return Parameter(key=key, kind="axis", spec={"values": vals}, unit=unit, integer=integer,
                          values=tuple(_num(f"{path}.values", x) for x in vals))
     if set(spec) == {"start", "stop", "num"}:
         start, stop = _num(f"{path}.start", spec["start"]), _num(f"{path}.stop", spec["stop"])
         num = spec["num"]
         if isinstance(num, bool) or not isinstance(num, int) or num < 1:
             raise ScenarioError(f"{path}.num", "must be an integer >= 1", num)
-        return Parameter(key=key, kind="axis", spec=dict(spec), unit=unit,
+        return Parameter(key=key, kind="axis", spec=dict(spec), unit=unit, integer=integer,
                          values=tuple(np.linspace(start, stop, num).tolist()))
     raise ScenarioError(path, "not an axis or a distribution", spec,
                         "{ values = [...] }, { start, stop, num } or { distribution = ..., ... }")
@@ -202,9 +203,9 @@ def _check_distribution(path, dist, s):
              "must be >= 0 with a positive sum")
 
 
-def check_swept_key(dotted: str, base: dict, path: str) -> str:
+def check_swept_key(dotted: str, base: dict, path: str) -> tuple[str, bool]:
     """A swept key must name a numeric field of the scenario model (tanks by index in the base);
-    returns the field's unit."""
+    returns the field's unit and whether it is an integer field."""
     parts = dotted.split(".")
     cls: Any = _Scenario
     node: Any = base
@@ -236,7 +237,7 @@ def check_swept_key(dotted: str, base: dict, path: str) -> str:
             continue
         if i != len(parts) - 1 or kind not in (float, int):
             raise ScenarioError(path, "only numeric scenario keys can be swept", dotted)
-        return f.metadata.get("unit", "")
+        return f.metadata.get("unit", ""), kind is int
     raise ScenarioError(path, "names a table, not a numeric key", dotted)
 
 
@@ -361,10 +362,11 @@ def plan(sweep: Sweep, max_examples: int = 3) -> Plan:
     """Build and validate every case; a failing case refuses the whole sweep with a grouped report."""
     design = sweep.design()
     keys = [p.key for p in sweep.parameters]
+    integer = {p.key: p.integer for p in sweep.parameters}
     scenarios, hashes = [], []
     failures: dict[tuple, list] = {}
     for i, row in enumerate(design.itertuples(index=False)):
-        over = {k: _native(v, sweep, k) for k, v in zip(keys, row)}
+        over = {k: int(round(v)) if integer[k] else float(v) for k, v in zip(keys, row)}
         try:
             scn = scenario_from_dict(apply_overrides(sweep.base, over))
         except ScenarioError as exc:
@@ -387,9 +389,3 @@ def plan(sweep: Sweep, max_examples: int = 3) -> Plan:
     cases["scenario_hash"] = hashes
     return Plan(sweep=sweep, cases=cases, scenarios=scenarios)
 
-
-def _native(v, sweep, key):
-    """Swept values as the model expects them: ints for integer keys (e.g. tank modes)."""
-    if key.endswith(".modes") or key.endswith("output_interval") or key.endswith("contact_elements"):
-        return int(round(v))
-    return float(v)

@@ -291,7 +291,7 @@ def pack_batch(scenarios) -> Packed:
             index[k] = len(rows)
             rows.append(row)
         i = index[k]
-        check_time_step(ship, rows[i], oscs[i] if len(oscs[i]) else np.zeros((0, L.N_OSC)), scn)
+        check_time_step(ship, rows[i], oscs[i], scn)
         return i
 
     for scn in scenarios:

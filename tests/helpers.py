@@ -84,3 +84,39 @@ class ContactHarness:
         cosa = -self.gg[L.GG_D0 + 1]       # N·d0 with N = (0, -1, 0)
         d = np.where(self.grid > 0, self.grid, 0.0)
         return float(d.sum() / cosa * self.gg[L.GG_DU] * self.gg[L.GG_DW])
+
+
+# ---------------------------------------------------------------- fixed-step DP5 for the oracles
+import numba  # noqa: E402
+
+from collsim.kernels.integrator import N_STAGES, dp5_solution, dp5_stage_state  # noqa: E402
+
+
+@numba.njit
+def no_hook(k, y, args):
+    pass
+
+
+@numba.njit
+def dp5_history(rhs, hook, args, y0, h, n):
+    """Integrate y' = rhs(y) for n fixed DP5 steps with collsim's integrator helpers; returns the
+    (n + 1, len(y)) history.  ``rhs(y, dydt, args)`` fills dydt; ``hook(k, y, args)`` runs before
+    step k (e.g. to hold a force over the step, as the collision kernel does)."""
+    y = y0.copy()
+    K = np.zeros((N_STAGES, y.size))
+    ytmp = np.zeros(y.size)
+    ynew = np.zeros(y.size)
+    out = np.zeros((n + 1, y.size))
+    out[0] = y
+    for k in range(n):
+        hook(k, y, args)
+        for s in range(6):
+            if s == 0:
+                ytmp[:] = y
+            else:
+                dp5_stage_state(y, K, s, h, ytmp)
+            rhs(ytmp, K[s], args)
+        dp5_solution(y, K, h, ynew)
+        y[:] = ynew
+        out[k + 1] = y
+    return out

@@ -12,9 +12,8 @@ from collsim.hydro.beam import mode_shape, natural_frequency
 from collsim.hydro.sloshing import rigid_fraction, sloshing_modes
 from collsim.kernels import layout as L
 from collsim.kernels.complementary import beam_rhs, slosh_rhs
-from collsim.kernels.integrator import N_STAGES, dp5_solution, dp5_stage_state
 from collsim.pack import pack_batch
-from helpers import SCENARIOS, scenario
+from helpers import SCENARIOS, dp5_history, no_hook, scenario
 
 
 def test_sloshing_oracles():
@@ -41,25 +40,14 @@ def test_beam_oracles():
 
 
 @numba.njit
+def _slosh_on_a_fixed_ship(y, dydt, args):
+    osc, row = args
+    dydt[:] = 0.0                                         # the ship is held fixed
+    slosh_rhs(osc, row, y, L.ST_A, L.N_STATE, dydt)
+
+
 def _free_decay_slosh(osc, row, y0, h, n):
-    y = y0.copy()
-    K = np.zeros((N_STAGES, y.size))
-    ytmp = np.zeros(y.size)
-    ynew = np.zeros(y.size)
-    out = np.zeros(n + 1)
-    out[0] = y[L.N_STATE]
-    for k in range(n):
-        for s in range(6):
-            if s == 0:
-                ytmp[:] = y
-            else:
-                dp5_stage_state(y, K, s, h, ytmp)
-            K[s, :] = 0.0                                 # the ship is held fixed
-            slosh_rhs(osc, row, ytmp, L.ST_A, L.N_STATE, K[s])
-        dp5_solution(y, K, h, ynew)
-        y[:] = ynew
-        out[k + 1] = y[L.N_STATE]
-    return out
+    return dp5_history(_slosh_on_a_fixed_ship, no_hook, (osc, row), y0, h, n)[:, L.N_STATE]
 
 
 def _decay_fit(signal, h):
@@ -92,25 +80,14 @@ def test_free_decay_of_one_tank_on_a_fixed_ship_reproduces_omega1_and_damping():
 
 
 @numba.njit
+def _free_beam(y, dydt, args):
+    row = args[0]
+    dydt[:] = 0.0
+    beam_rhs(row, y, 0.0, dydt)
+
+
 def _free_decay_beam(row, y0, h, n):
-    y = y0.copy()
-    K = np.zeros((N_STAGES, y.size))
-    ytmp = np.zeros(y.size)
-    ynew = np.zeros(y.size)
-    out = np.zeros(n + 1)
-    out[0] = y[L.BEAM_P]
-    for k in range(n):
-        for s in range(6):
-            if s == 0:
-                ytmp[:] = y
-            else:
-                dp5_stage_state(y, K, s, h, ytmp)
-            K[s, :] = 0.0
-            beam_rhs(row, ytmp, 0.0, K[s])
-        dp5_solution(y, K, h, ynew)
-        y[:] = ynew
-        out[k + 1] = y[L.BEAM_P]
-    return out
+    return dp5_history(_free_beam, no_hook, (row,), y0, h, n)[:, L.BEAM_P]
 
 
 def test_free_vibration_of_the_girder_decays_at_the_set_damping_ratio():

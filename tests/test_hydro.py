@@ -9,10 +9,9 @@ from scipy.integrate import quad
 from collsim.hydro import hoerner_cd, hydrostatics, ittc_cf
 from collsim.kernels import hydro as khydro
 from collsim.kernels import layout as L
-from collsim.kernels.integrator import N_STAGES, dp5_solution, dp5_stage_state
 from collsim.kernels.rigid_body import ship_rhs, ship_rotation
 from collsim.pack import pack_ship
-from helpers import scenario
+from helpers import dp5_history, no_hook, scenario
 
 
 def test_ittc_1957_published_values():
@@ -54,28 +53,15 @@ def test_explicit_gm_overrides_the_estimate():
 
 
 @numba.njit
+def _ship_on_its_restoring(y, dydt, args):
+    row, R, w = args
+    ship_rotation(y, 0, R)
+    khydro.restoring_wrench(row, y, 0, R, w)
+    ship_rhs(row, y, 0, w, R, dydt)
+
+
 def free_oscillation(row, y0, h, n):
-    y = y0.copy()
-    K = np.zeros((N_STAGES, 12))
-    ytmp = np.zeros(12)
-    ynew = np.zeros(12)
-    R = np.zeros((3, 3))
-    w = np.zeros(6)
-    out = np.zeros((n + 1, 12))
-    out[0] = y
-    for k in range(n):
-        for s in range(6):
-            if s == 0:
-                ytmp[:] = y
-            else:
-                dp5_stage_state(y, K, s, h, ytmp)
-            ship_rotation(ytmp, 0, R)
-            khydro.restoring_wrench(row, ytmp, 0, R, w)
-            ship_rhs(row, ytmp, 0, w, R, K[s])
-        dp5_solution(y, K, h, ynew)
-        y[:] = ynew
-        out[k + 1] = y
-    return out
+    return dp5_history(_ship_on_its_restoring, no_hook, (row, np.zeros((3, 3)), np.zeros(6)), y0, h, n)
 
 
 def _period(signal, h):

@@ -7,7 +7,7 @@ import collsim
 from collsim.kernels import layout as L
 from collsim.kernels.radiation import convolution, memory_force
 from collsim.pack import pack_batch
-from helpers import SCENARIOS
+from helpers import SCENARIOS, dp5_history
 
 
 def test_kernel_memory_force_is_the_convolution_of_each_pair():
@@ -61,41 +61,27 @@ def test_free_heave_decay_with_memory_follows_the_frequency_domain_coefficients(
 
     from collsim.hydro.strip import hull_hydro
     from collsim.kernels.hydro import restoring_wrench
-    from collsim.kernels.integrator import N_STAGES, dp5_solution, dp5_stage_state
     from collsim.kernels.rigid_body import ship_rhs, ship_rotation
 
     @numba.njit
+    def hold_memory(k, y, args):                           # the memory force held over the step
+        row, mem, vh, mu, R, rest, dt = args
+        for i in range(6):
+            vh[0, i, k] = y[6 + i]
+        memory_force(mem, row, vh, 0, k, dt, mu)
+
+    @numba.njit
+    def heave(y, dydt, args):
+        row, mem, vh, mu, R, rest, dt = args
+        ship_rotation(y, 0, R)
+        restoring_wrench(row, y, 0, R, rest)
+        for i in range(6):
+            rest[i] += mu[i]
+        ship_rhs(row, y, 0, rest, R, dydt)
+
     def decay(row, mem, y0, dt, n):
-        y = y0.copy()
-        K = np.zeros((N_STAGES, 12))
-        ytmp = np.zeros(12)
-        ynew = np.zeros(12)
-        R = np.zeros((3, 3))
-        rest = np.zeros(6)
-        tot = np.zeros(6)
-        mu = np.zeros(6)
-        vh = np.zeros((2, 6, n + 1))
-        out = np.zeros(n + 1)
-        for k in range(n + 1):
-            out[k] = y[2]
-            for i in range(6):
-                vh[0, i, k] = y[6 + i]
-            memory_force(mem, row, vh, 0, k, dt, mu)          # held over the step, as in the kernel
-            if k == n:
-                break
-            for s in range(6):
-                if s == 0:
-                    ytmp[:] = y
-                else:
-                    dp5_stage_state(y, K, s, dt, ytmp)
-                ship_rotation(ytmp, 0, R)
-                restoring_wrench(row, ytmp, 0, R, rest)
-                for i in range(6):
-                    tot[i] = rest[i] + mu[i]
-                ship_rhs(row, ytmp, 0, tot, R, K[s])
-            dp5_solution(y, K, dt, ynew)
-            y[:] = ynew
-        return out
+        args = (row, mem, np.zeros((2, 6, n + 1)), np.zeros(6), np.zeros((3, 3)), np.zeros(6), dt)
+        return dp5_history(heave, hold_memory, args, y0, dt, n)[:, 2]
 
     scn = collsim.load_scenario(SCENARIOS / "model_scale_symmetric.toml").replace(
         **{"solver.radiation": "memory", "solver.memory_method": "convolution", "solver.max_duration": 8.0})

@@ -9,8 +9,8 @@ import pytest
 
 from collsim.hydro.lewis import heave_added_mass_infinite, is_conformal, lewis_coefficients, lewis_section
 from collsim.hydro.retardation import ogilvie_added_mass, ogilvie_error, retardation
-from collsim.kernels.integrator import N_STAGES, dp5_solution, dp5_stage_state
 from collsim.kernels.radiation import convolution, ss_output, ss_rhs
+from helpers import dp5_history, no_hook
 
 K0, ALPHA, C = 1e6, 0.3, 0.8
 W0 = math.sqrt(C * C + ALPHA * ALPHA)
@@ -72,25 +72,17 @@ def test_ogilvie_relation_is_consistent_for_the_analytic_pair():
 
 
 @numba.njit
+def _memory_states_under_unit_velocity(x, dx, args):
+    a, b = args
+    ss_rhs(a, b, x, 1.0, dx)                        # unit velocity step
+
+
 def _step_response_state_space(h, n):
     # K̂(s) = k0 s/(s² + 2αs + ω0²): x1' = x2, x2' = −ω0² x1 − 2α x2 + v, μ = k0 x2
-    a = np.array([[0.0, 1.0], [-(0.8 ** 2 + 0.3 ** 2), -2 * 0.3]])
+    a = np.array([[0.0, 1.0], [-(C ** 2 + ALPHA ** 2), -2 * ALPHA]])
     b = np.array([0.0, 1.0])
-    c = np.array([0.0, 1e6])
-    x = np.zeros(2)
-    K = np.zeros((N_STAGES, 2))
-    tmp = np.zeros(2)
-    new = np.zeros(2)
-    for _ in range(n):
-        for s in range(6):
-            if s == 0:
-                tmp[:] = x
-            else:
-                dp5_stage_state(x, K, s, h, tmp)
-            ss_rhs(a, b, tmp, 1.0, K[s])                # unit velocity step
-        dp5_solution(x, K, h, new)
-        x[:] = new
-    return ss_output(c, x)
+    x = dp5_history(_memory_states_under_unit_velocity, no_hook, (a, b), np.zeros(2), h, n)[-1]
+    return ss_output(np.array([0.0, K0]), x)
 
 
 def test_memory_force_after_a_unit_velocity_step():

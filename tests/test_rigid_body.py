@@ -6,29 +6,20 @@ import numpy as np
 import pytest
 
 from collsim.kernels import layout as L
-from collsim.kernels.integrator import N_STAGES, dp5_solution, dp5_stage_state
 from collsim.kernels.rigid_body import kinetic_energy, rotation, ship_rhs, ship_rotation
 from collsim.pack import pack_ship
-from helpers import scenario
+from helpers import dp5_history, no_hook, scenario
 
 
 @numba.njit
+def _ship_under_wrench(y, dydt, args):
+    row, wrench, R = args
+    ship_rotation(y, 0, R)
+    ship_rhs(row, y, 0, wrench, R, dydt)
+
+
 def integrate_ship(row, y0, wrench, h, n):
-    y = y0.copy()
-    K = np.zeros((N_STAGES, 12))
-    ytmp = np.zeros(12)
-    ynew = np.zeros(12)
-    R = np.zeros((3, 3))
-    for _ in range(n):
-        ship_rotation(y, 0, R)
-        ship_rhs(row, y, 0, wrench, R, K[0])
-        for s in range(1, 6):
-            dp5_stage_state(y, K, s, h, ytmp)
-            ship_rotation(ytmp, 0, R)
-            ship_rhs(row, ytmp, 0, wrench, R, K[s])
-        dp5_solution(y, K, h, ynew)
-        y[:] = ynew
-    return y
+    return dp5_history(_ship_under_wrench, no_hook, (row, wrench, np.zeros((3, 3))), y0, h, n)[-1]
 
 
 def _row(radiation="constant"):

@@ -112,7 +112,8 @@ def fit_retardation(t, k, order: int = 4, samples: int = 400) -> StateSpace:
             cols += [np.exp(s_ * ts) * np.cos(w_ * ts), np.exp(s_ * ts) * np.sin(w_ * ts)]
         else:
             cols.append(np.exp(s_ * ts))
-    coef, *_ = np.linalg.lstsq(np.column_stack(cols), ys, rcond=None)
+    basis = np.column_stack(cols)
+    coef, *_ = np.linalg.lstsq(basis, ys, rcond=None)
     size = sum(2 if w_ > 0 else 1 for _, w_ in blocks)
     A = np.zeros((size, size))
     B = np.zeros(size)
@@ -132,12 +133,6 @@ def fit_retardation(t, k, order: int = 4, samples: int = 400) -> StateSpace:
             C[r] = coef[c]
             r += 1
             c += 1
-    fit = np.array([C @ (np.exp(0) * _expm_b(A, B, tt)) for tt in ts])
+    fit = basis @ coef                                # = C·e^{At}·B at the samples
     err = float(np.sqrt(np.mean((fit - ys) ** 2)) / max(np.max(np.abs(ys)), 1e-300))
     return StateSpace(A=A, B=B, C=C, error=err)
-
-
-def _expm_b(A, B, t):
-    from scipy.linalg import expm
-
-    return expm(A * t) @ B

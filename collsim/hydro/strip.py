@@ -85,10 +85,10 @@ class HullHydro:
         return out
 
 
-def midship_coefficient(ship) -> float:
+def midship_coefficient(ship, cb: float) -> float:
+    """The given C_M, else Kerlen's estimate from the block coefficient ``cb`` (capped at 0.995)."""
     if ship.midship_coefficient is not None:
         return ship.midship_coefficient
-    cb = ship.block_coefficient
     return min(1.006 - 0.0056 * cb ** -3.56, 0.995)
 
 
@@ -96,7 +96,7 @@ def stations(ship, rho: float, n: int = 16) -> np.ndarray:
     """(n, 4) stations: x from the COG, local breadth, draught, sectional area coefficient."""
     L, B, T = ship.length, ship.breadth, ship.draught
     cb = ship.block_coefficient if ship.block_coefficient is not None else ship.mass / (rho * L * B * T)
-    cm = midship_coefficient(ship) if ship.midship_coefficient is not None else min(1.006 - 0.0056 * cb ** -3.56, 0.995)
+    cm = midship_coefficient(ship, cb)
     cp = min(cb / cm, 0.999)
     if cp >= 2.0 / 3.0:
         m, p = 2.0, 3.0 * cp - 2.0
@@ -166,8 +166,7 @@ def hull_hydro(ship, rho: float, g: float, n_stations: int = 12, n_freq: int = 6
         if k not in done:                              # the parallel middle body repeats one section
             done[k] = _section_table(b, t, sig, omegas, rho, g, n_panels)
         tab, inf, _ = done[k]
-        for target, src, is_inf in ((A, tab, False), (Bm, tab, False), (Ai, inf, True)):
-            pre = "b" if target is Bm else "a"
+        for target, src, pre in ((A, tab, "a"), (Bm, tab, "b"), (Ai, inf, "a")):
             s22, s33 = src[pre + "22"], src[pre + "33"]
             s44 = src[pre + "44"] + 2 * zg * src[pre + "24"] + zg * zg * s22
             s24 = src[pre + "24"] + zg * s22
