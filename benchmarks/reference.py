@@ -2,9 +2,10 @@
 collsim: ``scipy.integrate.RK45`` (the same Dormand–Prince tableau) stepped at a fixed step, a NumPy
 right-hand side, and a vectorised NumPy contact integration over the same column grid.
 
-It implements the same physics and numerical scheme as collsim's kernel (held contact force and drag
-per step, restoring and inertia per stage, crush history, coverage and advancing fractions, the
-stiction regularisation), so that the comparison is of equals; only dry cases (no tanks, no girder)
+It implements the same physics and numerical scheme as collsim's kernel (contact force and drag
+evaluated at the predicted mid-step state and held over the step, or at the step's start; restoring
+and inertia per stage; crush history, coverage and advancing fractions, the stiction regularisation,
+the springback friction relative to the recovering material), so that the comparison is of equals; only dry cases (no tanks, no girder)
 with constant or no added mass.  How it is kept honest:
 
 - every per-element operation is a NumPy array operation over the elements of the contact's bounding
@@ -120,7 +121,7 @@ class ReferenceCase:
                        zt + (b * rm * (nz * b) / rho if rho > 0 else 0.0)])
         overrun = (D0 - ncx * rrim * rrim + rho * rrim) > 0
         out = dict(pen=pen, overrun=overrun, grid_out=False, nsum=0.0, qm=qm, nA=nA, RBA=RBA, t=t,
-                   FA=np.zeros(6), FB=np.zeros(6), fA=np.zeros(6), fB=np.zeros(6),
+                   FA=np.zeros(6), FB=np.zeros(6), fA=np.zeros(6), fB=np.zeros(6), cA=np.zeros(6), cB=np.zeros(6),
                    vn=float((U0 + np.cross(Wr, qm)) @ nA), fn=0.0, ft=0.0)
         disc0 = rho * rho + 4 * ncx * D0
         rstar = min((rho + math.sqrt(disc0)) / (2 * ncx), rrim) if (ncx > 1e-12 and disc0 > 0) else -1.0
@@ -195,20 +196,34 @@ class ReferenceCase:
             elastic = np.maximum(0, 1 - np.maximum(gap, 0) / sbd) if sbd > 0 else np.zeros_like(gap)
             dcell = 0.125 * abs(cosa) * (np.abs(suu) * du * du + np.abs(sww) * dw * dw)
             front = gap <= dcell
-            m = np.where(front, cov * (adv + (1 - adv) * elastic), cov * elastic)
-            m = np.where(ok & (cov > 0), m, 0.0)
+            live = ok & (cov > 0)
+            m_crush = np.where(live & front, cov * adv, 0.0)
+            m_el = np.where(live, np.where(front, cov * (1 - adv) * elastic, cov * elastic), 0.0)
+            m = m_crush + m_el
             area = du * dw / sq
             pres = sigma * m
-            fn = -pres * area * np.stack([np.ones_like(Gy), Gy, Gz])
+            normal = area * np.stack([np.ones_like(Gy), Gy, Gz])
+            fn = -pres * normal
+            fc = -sigma * m_crush * normal
             smag = gnorm * area
             vtm = np.sqrt((vt * vt).sum(0))
-            ft = -mu * pres * smag / np.maximum(vtm, vreg) * vt
+            # springback: the material point recovers along the side's normal nA, v_rel = v − λ nA in
+            # the element's plane, λ = (v·n)/(nA·n) (nA·n floored at 0.2)
+            lam = vn / np.maximum(np.tensordot(nA, n_, axes=1), 0.2)
+            vr = v - lam * nA[:, None, None]
+            vr = vr - (vr * n_).sum(0) * n_
+            vrm = np.sqrt((vr * vr).sum(0))
+            ft = -mu * sigma * smag * (m_crush / np.maximum(vtm, vreg) * vt + m_el / np.maximum(vrm, vreg) * vr)
             f = fn + ft
             out["nsum"] = float((pres * smag).sum())
             F = f.sum((1, 2))
             M = np.cross(q, f, axis=0).sum((1, 2))
             Ff = ft.sum((1, 2))
             Mf = np.cross(q, ft, axis=0).sum((1, 2))
+            Fc = fc.sum((1, 2))
+            Mc = np.cross(q, fc, axis=0).sum((1, 2))
+            out["cA"] = np.concatenate([Fc, Mc])
+            out["cB"] = np.concatenate([-RBA @ Fc, -RBA @ (Mc + np.cross(RABt, Fc))])
             out["FA"] = np.concatenate([F, M])
             out["fA"] = np.concatenate([Ff, Mf])
             out["FB"] = np.concatenate([-RBA @ F, -RBA @ (M + np.cross(RABt, F))])
@@ -258,6 +273,7 @@ class ReferenceCase:
             d[o + 6:o + 12] = self.Minv[k] @ b
             d[L.W_CONTACT] -= self.held[k] @ nu
             d[L.W_FRICTION] -= self.held_fric[k] @ nu
+            d[L.W_CRUSH] -= self.held_crush[k] @ nu
             d[L.W_DRAG_A + k] = -self.held_drag[k] @ nu
             d[L.W_REST_A + k] = -rest @ nu
         return d
@@ -289,17 +305,22 @@ class ReferenceCase:
         self.held = [np.zeros(6), np.zeros(6)]
         self.held_fric = [np.zeros(6), np.zeros(6)]
         self.held_drag = [np.zeros(6), np.zeros(6)]
+        self.held_crush = [np.zeros(6), np.zeros(6)]
         solver = RK45(self.rhs, 0.0, y, t_bound=1e9, first_step=self.dt, max_step=self.dt, rtol=1e6, atol=1e6)
+        midpoint = self.cp[L.CP_MIDPOINT_CONTACT] > 0.5
         e0 = self.ke(y)
         started, wmax, pen_max, last, status = False, 0.0, -math.inf, None, "max_duration"
         for n in range(self.n_max + 1):
             y = solver.y
-            c = self.contact(y, self.vreg(y, last))
+            # contact and drag at the predicted midpoint y + ½Δt·f(y) (f with the last held forces)
+            ye = y + 0.5 * self.dt * solver.f if midpoint else y
+            c = self.contact(ye, self.vreg(ye, last))
             last = c
             self.held = [c["FA"], c["FB"]]
             self.held_fric = [c["fA"], c["fB"]]
+            self.held_crush = [c["cA"], c["cB"]]
             if self.cp[L.CP_DRAG] > 0.5:
-                self.held_drag = [self.drag(y, L.ST_A, self.sa), self.drag(y, L.ST_B, self.sb)]
+                self.held_drag = [self.drag(ye, L.ST_A, self.sa), self.drag(ye, L.ST_B, self.sb)]
             in_contact = c["nsum"] > 0
             started |= in_contact
             pen_max = max(pen_max, c["pen"])
@@ -320,4 +341,6 @@ class ReferenceCase:
             solver.step()
         y = solver.y
         return {"status": status, "deformation_energy": wmax, "plastic_energy": y[L.W_CONTACT],
+                "elastic_energy": wmax - y[L.W_CONTACT], "friction_work": y[L.W_FRICTION],
+                "crushing_work": y[L.W_CRUSH],
                 "max_penetration": max(pen_max, 0.0), "available_energy": e0, "steps": n}

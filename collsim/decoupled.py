@@ -26,7 +26,9 @@ that touches the side first (the tip at β = 90°; the coupled kernel starts fro
 Minorsky
 --------
 One degree of freedom along the side's normal: E = ½·m_A′m_B′/(m_A′ + m_B′)·v_n², v_n = v·sin β,
-m_A′ = m_A(1 + a11), m_B′ = m_B(1 + a22) — the constant added masses of the scenario (REFERENCE.md).
+with A's mass along that normal m_A′ = [sin²β/(m_A(1 + a11)) + cos²β/(m_A(1 + a22))]⁻¹ (its surge and
+sway masses combined: the normal makes the angle 90° − β with A's axis) and m_B′ = m_B(1 + a22) —
+the constant added masses of the scenario.
 
 Decoupled damage: the normal energy crushes the side with the paraboloid's force law
 F = k_β·δ, k_β = πσ_c ab/(c sin²β), so δ = sqrt(2 E_n/k_β); the damage length is the length of the
@@ -130,11 +132,16 @@ def zhang(scenario, mu: float | None = None, restitution: float = 0.0) -> ZhangR
 
 
 def minorsky(scenario) -> float:
-    """Minorsky's 1-DOF energy with the scenario's constant added masses [J]."""
+    """Minorsky's 1-DOF energy along the side's normal with the scenario's constant added masses [J].
+
+    A's mass along the normal n = (sin β, −cos β) of its own frame combines its surge and sway masses,
+    m_n = [sin²β/m_x + cos²β/m_y]⁻¹ (equal to m_x at 90°); B's is its sway mass m_B(1 + a22)."""
     a, b, col = scenario.striking, scenario.struck, scenario.collision
-    ma = a.mass * (1 + a.added_mass[0])
+    beta = math.radians(col.angle)
+    mx, my = a.mass * (1 + a.added_mass[0]), a.mass * (1 + a.added_mass[1])
+    ma = 1.0 / (math.sin(beta) ** 2 / mx + math.cos(beta) ** 2 / my)
     mb = b.mass * (1 + b.added_mass[1])
-    vn = col.speed * math.sin(math.radians(col.angle))
+    vn = col.speed * math.sin(beta)
     return 0.5 * ma * mb / (ma + mb) * vn * vn
 
 

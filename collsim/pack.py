@@ -77,11 +77,25 @@ def sloshing_oscillators(ship: Ship, scenario: Scenario) -> np.ndarray:
     return np.array(rows).reshape(len(rows), L.N_OSC)
 
 
+def oscillator_mass(osc: np.ndarray) -> np.ndarray:
+    """Σ m_n J Jᵀ, J = (e_d, r × e_d): the share of the frozen liquid's 6×6 rigid-body mass that the
+    oscillating masses take with them (translation along e_d and the moments of that motion about the
+    COG), to be taken out of the ship's generalised mass (``collsim.kernels.complementary``)."""
+    out = np.zeros((6, 6))
+    for r in osc:
+        x, y, z = r[L.OS_X], r[L.OS_Y], r[L.OS_Z]
+        j = (np.array([1.0, 0.0, 0.0, 0.0, z, -y]) if r[L.OS_DIR] < 0.5
+             else np.array([0.0, 1.0, 0.0, -z, 0.0, x]))
+        out += r[L.OS_MASS] * np.outer(j, j)
+    return out
+
+
 def pack_ship(ship: Ship, scenario: Scenario, osc: np.ndarray | None = None) -> np.ndarray:
     """One row of the ship table.  Raises ScenarioError for an unstable ship (GM ≤ 0).
 
     ``osc``: the ship's sloshing oscillators (:func:`sloshing_oscillators`); their masses are taken
-    out of the ship's mass matrix in their direction (they are separate degrees of freedom).
+    out of the ship's mass matrix with their translational and rotational share
+    (:func:`oscillator_mass`): they are separate degrees of freedom.
     """
     env = scenario.environment
     hs = hydrostatics(ship, env)
@@ -108,8 +122,11 @@ def pack_ship(ship: Ship, scenario: Scenario, osc: np.ndarray | None = None) -> 
     else:
         m = generalised_mass(ship, scenario.solver.radiation)
     if osc is not None and len(osc):
-        m[0, 0] -= osc[osc[:, L.OS_DIR] == 0, L.OS_MASS].sum()
-        m[1, 1] -= osc[osc[:, L.OS_DIR] == 1, L.OS_MASS].sum()
+        m = m - oscillator_mass(osc)
+        if np.linalg.eigvalsh(0.5 * (m + m.T)).min() <= 0.0:
+            raise ScenarioError(f"{ship.key}.gyradius", "the ship's inertia must exceed that of the sloshing "
+                                "liquid about the COG (the oscillating masses sit at their tank centres)",
+                                list(ship.gyradius), f"larger radii of gyration, or tanks nearer the COG")
     row[L.SH_M:L.SH_M + 36] = m.ravel()
     row[L.SH_MINV:L.SH_MINV + 36] = np.linalg.inv(m).ravel()
     row[L.SH_C33] = hs.c33
@@ -262,6 +279,7 @@ def pack_case(scenario: Scenario) -> np.ndarray:
     row[L.CP_DRAG] = float(sol.drag)
     row[L.CP_RESTORING] = float(sol.restoring)
     row[L.CP_STAGE_CONTACT] = float(sol.contact_update == "stage")
+    row[L.CP_MIDPOINT_CONTACT] = float(sol.contact_update == "midpoint")
     row[L.CP_OUTPUT_INTERVAL] = sol.output_interval
     row[L.CP_N_ELEMENTS] = sol.contact_elements
     row[L.CP_SLIDE] = sol.contact_slide * scenario.struck.length

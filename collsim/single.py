@@ -30,6 +30,11 @@ def preflight(scenario: Scenario) -> list[str]:
     out = []
     if scenario.collision.angle < 3.2:
         out.append(f"collision.angle = {scenario.collision.angle:g}: degrees are expected; this looks like radians")
+    lim = scenario.striking.bow.glancing_angle
+    if not lim < scenario.collision.angle < 180.0 - lim:
+        out.append(f"collision.angle = {scenario.collision.angle:g}: at this angle the bulb's rim meets the side "
+                   f"first (the bow above or behind the bulb would strike); this bulb covers "
+                   f"{lim:.3g}° < β < {180 - lim:.4g}°, and the case ends with status glancing_angle")
     period, dt = scenario.contact_period, scenario.time_step
     if dt > period / 40:
         out.append(f"solver.time_step = {dt:g} s gives only {period / dt:.0f} steps per contact period "

@@ -84,8 +84,8 @@ def test_shipped_scenarios_balance_energy_and_converge_in_the_time_step(path):
     print(f"{path.stem}: E_def {e.deformation_energy:.5g} J (dt/2: {e2.deformation_energy:.5g}, {100 * d_e:+.2f} %), "
           f"δ_max {p1.max_penetration * 1e3:.3f} mm (dt/2: {p2.max_penetration * 1e3:.3f}, {100 * d_p:+.2f} %), "
           f"balance {e.energy_balance_error:.1e}")
-    assert abs(d_e) < 0.01
-    assert abs(d_p) < 0.02
+    assert abs(d_e) < 0.005
+    assert abs(d_p) < 0.005            # the midpoint contact is second order (the held force: up to 1.8 %)
 
 
 def test_model_scale_energies_are_in_the_measured_order_of_magnitude():
@@ -131,3 +131,113 @@ def test_status_codes_bow_overrun_and_roll_limit():
     assert collsim.simulate(tight_roll, timeseries=False).status == "roll_limit"
     short = scenario(**{"solver.max_duration": 0.05})
     assert collsim.simulate(short, timeseries=False).status == "max_duration"
+
+
+def _contact_stiffness(scn):
+    bow, side = scn.striking.bow, scn.struck.side
+    return math.pi * side.crushing_strength * bow.a * bow.b / bow.c
+
+
+@pytest.mark.parametrize("mu", [0.0, 0.3])
+@pytest.mark.parametrize("springback", [0.0005, 0.002])
+def test_a_straight_withdrawal_returns_the_pressure_work_whatever_the_friction(mu, springback):
+    """Symmetric impact, straight withdrawal along the side's normal: the recovering foam follows the
+    bulb along that normal, so friction does no work in unloading and the elastic energy is the
+    recovery work of the pressure alone, k·(δ_max·s/2 − s²/6) for the paraboloid (the friction along
+    the bulb's velocity relative to the rigid hull gave 0.28 of it at μ = 0.3)."""
+    scn = symmetric_closed_form_scenario(**{"struck.side.friction_coefficient": mu,
+                                            "struck.side.springback": springback})
+    res = collsim.simulate(scn)
+    assert res.status == "ok"
+    e, d = res.energy.iloc[0], res.penetration.iloc[0].max_penetration
+    analytic = _contact_stiffness(scn) * (d * springback / 2 - springback ** 2 / 6)
+    assert e.elastic_energy == pytest.approx(analytic, rel=0.02)
+    ts = res.timeseries
+    unloading = ts.index > ts.deformation_energy.idxmax()
+    fr = ts.friction_work[unloading]
+    assert fr.max() - fr.min() <= 1e-9 * max(e.deformation_energy, 1e-300)   # no rubbing in unloading
+    if mu > 0:
+        assert e.friction_work > 0.1 * e.deformation_energy                       # but friction while loading
+
+
+@pytest.mark.parametrize("angle", [60.0, 120.0])
+def test_oblique_springback_against_the_independent_numpy_reference(angle):
+    """Oblique impact with a large springback (2 mm) and friction: the elastic energy, friction and
+    crushing work of the kernel against benchmarks/reference.py, a separate vectorised NumPy
+    implementation of the same contact rules stepped by scipy's RK45."""
+    from benchmarks.reference import ReferenceCase
+
+    scn = scenario(**{"collision.angle": angle, "struck.side.springback": 0.002, "solver.radiation": "constant"})
+    e = collsim.simulate(scn, timeseries=False).energy.iloc[0]
+    ref = ReferenceCase(scn).run()
+    assert ref["status"] == "ok"
+    assert e.elastic_energy > 0.005 * e.deformation_energy
+    for col in ("elastic_energy", "friction_work", "crushing_work", "deformation_energy"):
+        assert e[col] == pytest.approx(ref[col], rel=1e-8), col
+
+
+@pytest.mark.parametrize("springback", [0.1, 1.0])
+def test_large_springback_returns_no_more_than_was_stored(springback):
+    """A springback larger than the penetration returns nearly everything: the plastic energy left is
+    k·δ³/(6·s) (1 m: under 1 % of the deformation energy), and the ships never leave with more kinetic
+    energy than they had (the force held at the step's start returned 5.04 J of 4.86 J)."""
+    scn = symmetric_closed_form_scenario(**{"struck.side.springback": springback})
+    res = collsim.simulate(scn, timeseries=False)
+    e, d = res.energy.iloc[0], res.penetration.iloc[0].max_penetration
+    assert d < springback
+    analytic = _contact_stiffness(scn) * d ** 3 / (6 * springback)
+    assert e.plastic_energy == pytest.approx(analytic, rel=0.02)
+    assert e.kinetic_energy_striking + e.kinetic_energy_struck < e.available_energy
+
+
+def test_the_midpoint_contact_is_second_order_and_the_held_force_first():
+    """Maximum penetration of the symmetric case against its step-converged value: the midpoint
+    evaluation is within 0.5 % at the default step and its error falls ~4x per halving; the force
+    held at the step's start ("step", the thesis's scheme) is 1.4 % deep and falls ~2x."""
+    def pen(mode, f):
+        scn = symmetric_closed_form_scenario(**{"solver.contact_update": mode})
+        scn = scn.replace(**{"solver.time_step": scn.time_step / f})
+        return collsim.simulate(scn, timeseries=False).penetration.iloc[0].max_penetration
+
+    ref = pen("midpoint", 8)
+    err = {m: [abs(pen(m, f) / ref - 1) for f in (1, 2)] for m in ("midpoint", "step")}
+    print(f"\nmax penetration error vs dt/8: midpoint {err['midpoint']}, step {err['step']}")
+    assert err["midpoint"][0] < 0.005
+    assert err["step"][0] > 0.01 and 1.5 < err["step"][0] / err["step"][1] < 3.0
+    assert err["midpoint"][1] < err["midpoint"][0] / 3 or err["midpoint"][0] < 1e-4
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=[p.stem for p in SHIPPED])
+def test_crushing_work_equals_crushing_strength_times_crushed_volume(path):
+    """The geometric check the energy balance cannot make: the work of the crushing tractions against
+    σ_c × the crushed volume recorded by the crush history, at the default step.  The force held at
+    the step's start does 3.8–6.4 % less work than the volume it crushes; the midpoint force closes
+    it to the contact's spatial resolution (second order in the element size: 0.4–1.4 % at the
+    default 48 elements, 0.1–0.35 % at 96, used here)."""
+    scn = collsim.load_scenario(path).replace(**{"solver.contact_elements": 96})
+    for mode, tol in (("midpoint", 0.005), ("step", None)):
+        res = collsim.simulate(scn.replace(**{"solver.contact_update": mode}), timeseries=False)
+        sv = scn.struck.side.crushing_strength * res.penetration.iloc[0].crushed_volume
+        ratio = res.energy.iloc[0].crushing_work / sv - 1
+        if tol is not None:
+            assert abs(ratio) < tol
+        else:
+            assert ratio < -0.03          # the check sees the held force's error
+
+
+def test_a_glancing_angle_gets_its_own_status_and_a_warning():
+    """At β below atan(a / (2√(length·c))) the bulb's rim meets the side first: not a bow overrun
+    with 0 J, but a status that says so, and validate/run warn with the bulb's range of angles."""
+    from collsim.single import preflight
+
+    scn = scenario(**{"collision.angle": 60.0})
+    lim = scn.striking.bow.glancing_angle
+    a = scn.striking.bow.a
+    assert math.tan(math.radians(lim)) == pytest.approx(a / (2 * math.sqrt(scn.striking.bow.length * scn.striking.bow.c)))
+    for angle in (0.9 * lim, 180.0 - 0.9 * lim):
+        g = scn.replace(**{"collision.angle": angle})
+        assert collsim.simulate(g, timeseries=False).status == "glancing_angle"
+        assert any("glancing_angle" in w for w in preflight(g))
+    inside = scn.replace(**{"collision.angle": 1.2 * lim})
+    assert not any("glancing_angle" in w for w in preflight(inside))
+    assert collsim.simulate(inside, timeseries=False).status != "glancing_angle"

@@ -114,16 +114,74 @@ def test_free_vibration_of_the_girder_decays_at_the_set_damping_ratio(radiation)
     assert z == pytest.approx(zeta, rel=2e-3)
 
 
-def test_oscillating_masses_leave_the_mass_matrix_in_their_direction():
+def test_oscillating_masses_leave_the_mass_matrix_with_their_rotational_share():
+    """A mass m at r moving along e_d takes m·J·Jᵀ, J = (e_d, r × e_d), out of the frozen ship's mass:
+    surge masses their surge, pitch (z·m) and yaw (y·m) share, sway masses their sway, roll and yaw
+    (x²·m: the tanks at ±0.4 m fore and aft of the COG) share."""
     scn = collsim.load_scenario(SCENARIOS / "model_scale_wet.toml").replace(**{"solver.radiation": "constant"})
     p = pack_batch([scn])
     row = p.ship_table[p.ship_a[0]]
     M = row[L.SH_M:L.SH_M + 36].reshape(6, 6)
+    dry = pack_batch([scn.replace(**{"solver.sloshing": False})])
+    M_frozen = dry.ship_table[dry.ship_a[0]][L.SH_M:L.SH_M + 36].reshape(6, 6)
     osc = p.osc_table
-    a = scn.striking
-    assert M[0, 0] == pytest.approx(a.mass * (1 + a.added_mass[0]) - osc[osc[:, L.OS_DIR] == 0, L.OS_MASS].sum())
-    assert M[1, 1] == pytest.approx(a.mass * (1 + a.added_mass[1]) - osc[osc[:, L.OS_DIR] == 1, L.OS_MASS].sum())
-    assert M[2, 2] == pytest.approx(a.mass * (1 + a.added_mass[2]))
+    sx, sy = osc[osc[:, L.OS_DIR] == 0], osc[osc[:, L.OS_DIR] == 1]
+    d = M_frozen - M
+    assert d[0, 0] == pytest.approx(sx[:, L.OS_MASS].sum(), rel=1e-12)
+    assert d[1, 1] == pytest.approx(sy[:, L.OS_MASS].sum(), rel=1e-12)
+    assert d[5, 5] == pytest.approx((sy[:, L.OS_MASS] * sy[:, L.OS_X] ** 2).sum(), rel=1e-12)
+    assert d[4, 4] == pytest.approx((sx[:, L.OS_MASS] * sx[:, L.OS_Z] ** 2).sum(), rel=1e-12)
+    assert d[3, 3] == pytest.approx((sy[:, L.OS_MASS] * sy[:, L.OS_Z] ** 2).sum(), rel=1e-12)
+    assert d[1, 5] == pytest.approx((sy[:, L.OS_MASS] * sy[:, L.OS_X]).sum(), abs=1e-12)
+    assert d[2, 2] == 0.0
+    assert d[5, 5] > 0.05 * M[5, 5]                 # the rotational share is not negligible here
+
+
+def _run_with_oscillators(scn, omega=None):
+    """Run a case with every sloshing frequency replaced by ``omega`` (None: as packed)."""
+    from collsim.kernels.case import simulate_case
+
+    p = pack_batch([scn])
+    osc = p.osc_table.copy()
+    if omega is not None:
+        osc[:, L.OS_OMEGA] = omega
+    out = np.zeros(L.N_OUT)
+    code = simulate_case(p.ship_table[p.ship_a[0]], p.ship_table[p.ship_b[0]], p.case_table[0], osc, p.mem_table,
+                         p.ss_table, out, np.zeros((L.PATH_N, 2)), np.zeros((0, L.N_TS)))
+    return L.STATUS_NAMES[code], out
+
+
+@pytest.mark.parametrize("path, dt", [("model_scale_wet.toml", 1.5e-4), ("full_scale_inland_tanker.toml", 1e-3)])
+@pytest.mark.parametrize("angle", [30.0, 45.0, 90.0])
+def test_stiff_oscillators_move_as_the_frozen_liquid(path, dt, angle):
+    """Sloshing springs far stiffer than the contact (ω·Δt = 0.5, some 20–70 times the contact's
+    frequency) must give the frozen-liquid run: a mass counted twice in the rotational inertia or
+    missing from the gyroscopic terms shows here (it gave +6.3 % at 30°, model scale)."""
+    scn = collsim.load_scenario(SCENARIOS / path).replace(**{"collision.angle": angle, "solver.time_step": dt})
+    st, stiff = _run_with_oscillators(scn, omega=0.5 / dt)
+    st_f, frozen = _run_with_oscillators(scn.replace(**{"solver.sloshing": False}))
+    assert st == st_f == "ok"
+    for slot in (L.OUT_DEFORMATION, L.OUT_MAX_PEN, L.OUT_KE_B):
+        assert stiff[slot] == pytest.approx(frozen[slot], rel=2e-3)
+    assert stiff[L.OUT_MAX_BALANCE] < 1e-9
+
+
+@pytest.mark.parametrize("path", ["model_scale_wet.toml", "full_scale_inland_tanker.toml"])
+def test_the_energy_balance_with_sloshing_closes_to_round_off(path):
+    """Ship and oscillators form one conservative system (up to the dampers, whose work is counted):
+    the residual is the integrator's, at the default step and at half of it, not a model error
+    (the model with the masses counted twice stalled at 1.4e-4 whatever the step)."""
+    scn = collsim.load_scenario(SCENARIOS / path)
+    res = []
+    for dt in (scn.time_step, scn.time_step / 2, scn.time_step / 4):
+        st, out = _run_with_oscillators(scn.replace(**{"solver.time_step": dt}))
+        assert st == "ok"
+        assert out[L.OUT_SLOSHING] > 0.05 * out[L.OUT_AVAILABLE]
+        res.append(out[L.OUT_MAX_BALANCE])
+    print(f"\n{path}: max balance residual at dt, dt/2, dt/4: " + ", ".join(f"{r:.2e}" for r in res))
+    assert res[0] < 1e-7
+    for coarse, fine in zip(res, res[1:]):          # 5th order: 32x per halving, until round-off
+        assert fine < coarse / 16 or fine < 1e-12
 
 
 def test_frozen_liquid_is_the_same_mass_without_tanks():
@@ -192,3 +250,25 @@ def test_a_girder_too_stiff_for_the_time_step_is_refused():
     full = collsim.load_scenario(SCENARIOS / "full_scale_inland_tanker.toml")
     with pytest.raises(ScenarioError, match="hull girder's first bending mode"):
         pack_batch([full.replace(**{"struck.hull_girder.flexural_rigidity": 1e17})])
+
+
+def test_the_girder_is_loaded_where_the_contact_is_now():
+    """A contact that starts at a node of the first bending mode (0.22415 L from the aft end): pushed
+    straight in (β = 90°) it stays at the node and hardly bends the girder; sliding forward
+    (β = 45°, 1.5 m) it moves to where φ ≠ 0 and the mode shape at the *current* contact point loads
+    the girder — with φ frozen at the initial point both would be the same.  The recorded deflection
+    φ·p follows the contact along the girder."""
+    full = collsim.load_scenario(SCENARIOS / "full_scale_inland_tanker.toml")
+    ecc = 0.22415 - 0.5 - full.struck.lcg / full.struck.length
+    bend, phi_range = {}, {}
+    for angle in (90.0, 45.0):
+        res = collsim.simulate(full.replace(**{"collision.eccentricity": ecc, "collision.angle": angle}))
+        assert res.status == "ok"
+        e = res.energy.iloc[0]
+        bend[angle] = e.bending_energy / e.available_energy
+        ts = res.timeseries
+        live = ts[np.abs(ts.bending_coordinate) > 1e-12]
+        phi = live.bending_deflection / live.bending_coordinate
+        phi_range[angle] = phi.max() - phi.min()
+    assert bend[45.0] > 50 * bend[90.0]
+    assert phi_range[45.0] > 0.1 > 10 * phi_range[90.0]

@@ -42,6 +42,29 @@ def test_symmetric_impact_at_midship_equals_minorsky():
     assert z.tangential == pytest.approx(0.0, abs=1e-12 * z.energy)
 
 
+@pytest.mark.parametrize("angle", [30.0, 60.0, 90.0, 150.0])
+def test_minorsky_at_oblique_angles_uses_the_mass_along_the_side_normal(angle):
+    """Closed form: A's mass along the side's normal combines surge and sway (not m_A(1 + a11) at every
+    angle, which made the column 7 % low at 60° and 22 % at 30°).  Independent oracle: Zhang's
+    frictionless impact with yaw frozen (huge yaw added mass) is the same 1-DOF normal impact."""
+    scn = scenario(**{"collision.angle": angle, "collision.eccentricity": 0.1,
+                      "struck.side.friction_coefficient": 0.0})
+    a, b = scn.striking, scn.struck
+    beta = math.radians(angle)
+    mx, my = a.mass * (1 + a.added_mass[0]), a.mass * (1 + a.added_mass[1])
+    mn = mx * my / (my * math.sin(beta) ** 2 + mx * math.cos(beta) ** 2)
+    mb = b.mass * (1 + b.added_mass[1])
+    vn = scn.collision.speed * math.sin(beta)
+    closed = 0.5 * mn * mb / (mn + mb) * vn ** 2
+    assert minorsky(scn) == pytest.approx(closed, rel=1e-12)
+    frozen_yaw = scn.replace(**{"striking.added_mass": [*a.added_mass[:5], 1e12],
+                                "struck.added_mass": [*b.added_mass[:5], 1e12]})
+    z = zhang(frozen_yaw, mu=0.0)
+    assert z.normal == pytest.approx(minorsky(frozen_yaw), rel=1e-8)
+    if angle != 90.0:
+        assert minorsky(scn) > 0.5 * mx * mb / (mx + mb) * vn ** 2 * 1.01      # the old column was low
+
+
 @pytest.mark.parametrize("angle, ecc", [(90.0, 0.18), (60.0, 0.1), (120.0, -0.25), (35.0, 0.3)])
 def test_frictionless_and_sticking_limits_by_their_analytic_forms(angle, ecc):
     scn = scenario(**{"collision.angle": angle, "collision.eccentricity": ecc})

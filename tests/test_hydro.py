@@ -13,6 +13,8 @@ from collsim.kernels.rigid_body import ship_rhs, ship_rotation
 from collsim.pack import pack_ship
 from helpers import dp5_history, no_hook, scenario
 
+NO_MOMENTUM = np.zeros(6)          # no sloshing masses: nothing beyond M·ν in the gyroscopic terms
+
 
 def test_ittc_1957_published_values():
     assert ittc_cf(1e7) == pytest.approx(3.000000e-3, abs=5e-10)
@@ -46,6 +48,32 @@ def test_hydrostatics_of_a_box_are_exact():
     np.testing.assert_allclose(hs.restoring_matrix, hs.restoring_matrix.T)
 
 
+def test_pitch_restoring_about_an_off_centre_cog_against_strip_integration():
+    """A box whose COG is 0.05 L forward of the centre of flotation: heave and pitch restoring about
+    the COG from the buoyancy of waterplane strips, ∫ρgB(ζ − xθ)dx and its moment, plus the
+    ρg∇(KB − KG) term of the volume's shift; and a pitch about the centre of flotation gives no heave
+    force and the moment ρg∇GM_L·θ (the parallel-axis term ρgA_w·x_f² was missing)."""
+    L_, B, T = 2.29, 0.271, 0.06
+    scn = scenario(**{"struck.block_coefficient": 1.0, "struck.waterplane_coefficient": 1.0,
+                      "struck.mass": 1000.0 * L_ * B * T, "struck.lcg": 0.05 * L_})
+    s, env = scn.struck, scn.environment
+    hs = hydrostatics(s, env)
+    rg = env.water_density * env.gravity
+    x = np.linspace(-0.5 * L_ - s.lcg, 0.5 * L_ - s.lcg, 200001)      # waterplane, from the COG
+    c35 = rg * B * np.trapezoid(x, x)
+    c55 = rg * B * np.trapezoid(x * x, x) + rg * hs.volume * (T / 2 - s.kg)
+    assert hs.c35 == pytest.approx(c35, rel=1e-9)
+    assert hs.c55 == pytest.approx(c55, rel=1e-9)
+    C = hs.restoring_matrix
+    theta = 1e-3
+    q = np.zeros(6)
+    q[2], q[4] = hs.x_flotation * theta, theta                       # rotate about the centre of flotation
+    f = -C @ q
+    assert abs(f[2]) < 1e-12 * hs.c33 * abs(hs.x_flotation * theta)
+    assert f[4] == pytest.approx(-rg * hs.volume * hs.gm_l * theta, rel=1e-12)
+    assert rg * hs.waterplane_area * hs.x_flotation ** 2 > 0.025 * hs.c55     # 2.9 % here
+
+
 def test_explicit_gm_overrides_the_estimate():
     scn = scenario(**{"struck.gm_t": 0.05, "struck.gm_l": 3.0})
     hs = hydrostatics(scn.struck, scn.environment)
@@ -57,7 +85,7 @@ def _ship_on_its_restoring(y, dydt, args):
     row, R, w = args
     ship_rotation(y, 0, R)
     khydro.restoring_wrench(row, y, 0, R, w)
-    ship_rhs(row, y, 0, w, R, dydt)
+    ship_rhs(row, y, 0, w, NO_MOMENTUM, R, dydt)
 
 
 def free_oscillation(row, y0, h, n):

@@ -9,6 +9,8 @@ from collsim.kernels.radiation import convolution, memory_force
 from collsim.pack import pack_batch
 from helpers import SCENARIOS, dp5_history
 
+NO_MOMENTUM = np.zeros(6)          # no sloshing masses: nothing beyond M·ν in the gyroscopic terms
+
 
 def test_kernel_memory_force_is_the_convolution_of_each_pair():
     scn = collsim.load_scenario(SCENARIOS / "model_scale_oblique_60.toml").replace(
@@ -78,7 +80,7 @@ def test_free_heave_decay_with_memory_follows_the_frequency_domain_coefficients(
         restoring_wrench(row, y, 0, R, rest)
         for i in range(6):
             rest[i] += mu[i]
-        ship_rhs(row, y, 0, rest, R, dydt)
+        ship_rhs(row, y, 0, rest, NO_MOMENTUM, R, dydt)
 
     def decay(row, mem, y0, dt, n):
         args = (row, mem, np.zeros((2, 6, n + 1)), np.zeros(6), np.zeros((3, 3)), np.zeros(6), dt)
@@ -177,7 +179,7 @@ def test_the_contact_is_short_against_the_hull_s_wave_periods():
     contact (≈ 0.07–0.09 s) is short against the struck hull's sway wave periods (B22 peaks near
     11 rad/s, 0.6 s), so the struck ship answers with about its infinite-frequency added mass:
     E_def with memory is within 1 % of a constant-A∞ run and below the 0.85 m of "constant"; the
-    damping work's share grows with the contact duration (a side of half the crushing strength) and
+    damping work's share grows with the contact duration (a side of a quarter of the crushing strength) and
     is larger in the non-symmetric case."""
     from collsim.hydro.strip import hull_hydro
 
@@ -200,10 +202,10 @@ def test_the_contact_is_short_against_the_hull_s_wave_periods():
         const_inf = collsim.simulate(scn.replace(**{"solver.radiation": "constant", **ainf}),
                                      timeseries=False).energy.iloc[0]
         wk, tc, e = shares(scn)
-        soft = scn.replace(**{"struck.side.crushing_strength": 0.5 * scn.struck.side.crushing_strength})
+        soft = scn.replace(**{"struck.side.crushing_strength": 0.25 * scn.struck.side.crushing_strength})
         wk_soft, tc_soft, _ = shares(soft)
         rows[name] = wk
-        print(f"\n{name}: contact {tc:.3f} s, W_K {100 * wk:.1f} % of the available energy; half-strength side: "
+        print(f"\n{name}: contact {tc:.3f} s, W_K {100 * wk:.1f} % of the available energy; quarter-strength side: "
               f"contact {tc_soft:.3f} s, W_K {100 * wk_soft:.1f} %; E_def memory {e.deformation_energy:.4f} J, "
               f"constant A∞ {const_inf.deformation_energy:.4f} J, constant (0.85 m sway) {const.deformation_energy:.4f} J",
               end="")

@@ -10,12 +10,14 @@ from collsim.kernels.rigid_body import kinetic_energy, rotation, ship_rhs, ship_
 from collsim.pack import pack_ship
 from helpers import dp5_history, no_hook, scenario
 
+NO_MOMENTUM = np.zeros(6)          # no sloshing masses: nothing beyond M·ν in the gyroscopic terms
+
 
 @numba.njit
 def _ship_under_wrench(y, dydt, args):
     row, wrench, R = args
     ship_rotation(y, 0, R)
-    ship_rhs(row, y, 0, wrench, R, dydt)
+    ship_rhs(row, y, 0, wrench, NO_MOMENTUM, R, dydt)
 
 
 def integrate_ship(row, y0, wrench, h, n):
@@ -103,7 +105,7 @@ def test_munk_moment_of_unequal_added_mass():
     y[6], y[7] = 0.5, 0.2
     d = np.zeros(12)
     R = np.eye(3)
-    ship_rhs(row, y, 0, np.zeros(6), R, d)
+    ship_rhs(row, y, 0, np.zeros(6), NO_MOMENTUM, R, d)
     munk = -(M[1, 1] - M[0, 0]) * y[6] * y[7]       # N = −(m22 − m11) u v  (destabilising)
     assert M[5, 5] * d[11] == pytest.approx(munk, rel=1e-12)
     assert math.isclose(d[0], 0.5) and math.isclose(d[1], 0.2)

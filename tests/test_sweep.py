@@ -288,7 +288,7 @@ def test_summarize_cli_and_shipped_example_sweeps(tmp_path):
     assert res.exit_code == 0, res.output
     df = collsim.read_results(tmp_path / "mc")
     assert len(df) == 400
-    assert set(df.status) <= {"ok", "bow_overrun", "roll_limit", "contact_grid_exceeded", "sloshing_roof"}
+    assert set(df.status) <= {"ok", "bow_overrun", "roll_limit", "contact_grid_exceeded", "sloshing_roof", "glancing_angle"}
     assert df.status.isin(["ok", "sloshing_roof"]).mean() > 0.95          # ran through; none failed numerically
     assert df["collision.angle"].between(5, 175).all()
     res = CliRunner().invoke(main, ["summarize", str(tmp_path / "mc")])

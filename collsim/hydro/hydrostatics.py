@@ -12,8 +12,11 @@ estimated by standard formulas (each named below, and exact for a box):
 - wetted surface S = 1.7 L T + ∇/T (Denny–Mumford) unless given;
 - GM_T = KB + I_T/∇ − KG and GM_L = KB + I_L/∇ − KG unless given.
 
-Restoring (z up, θ positive bow down): F_z = −(C33 ζ − C35 θ), K = −C44 φ, M = −(−C35 ζ + C55 θ)
-with C33 = ρgA_w, C35 = ρg·A_w·x_f, C44 = ρg∇GM_T, C55 = ρg∇GM_L.
+Restoring about the COG (z up, θ positive bow down): F_z = −(C33 ζ − C35 θ), K = −C44 φ,
+M = −(−C35 ζ + C55 θ) with C33 = ρgA_w, C35 = ρg·A_w·x_f, C44 = ρg∇GM_T and
+C55 = ρg∇GM_L + ρg·A_w·x_f² — GM_L belongs to a rotation about the centre of flotation, and the
+parallel-axis term moves it to the COG: a pitch about the centre of flotation (ζ = x_f θ) then
+gives no heave force and the moment −ρg∇GM_L·θ.
 """
 from __future__ import annotations
 
@@ -65,4 +68,4 @@ def hydrostatics(ship, env) -> Hydrostatics:
     return Hydrostatics(volume=vol, block_coefficient=cb, waterplane_coefficient=cwp, waterplane_area=aw,
                         x_flotation=x_f, kb=kb, gm_t=gm_t, gm_l=gm_l, wetted_surface=s,
                         c33=rho * g * aw, c35=rho * g * aw * x_f, c44=rho * g * vol * gm_t,
-                        c55=rho * g * vol * gm_l)
+                        c55=rho * g * (vol * gm_l + aw * x_f * x_f))

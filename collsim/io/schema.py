@@ -19,6 +19,9 @@ ENERGY_COLUMNS = [
     ("plastic_energy", L.OUT_PLASTIC, "J", "contact work at the end (after springback)"),
     ("elastic_energy", L.OUT_ELASTIC, "J", "deformation_energy − plastic_energy (recovered by springback)"),
     ("friction_work", L.OUT_FRICTION, "J", "part of the contact work done by friction"),
+    ("crushing_work", L.OUT_CRUSH_WORK, "J",
+     "work of the normal tractions where the side is crushed (no springback, no friction); "
+     "equals crushing_strength × crushed_volume when the integration is exact"),
     ("kinetic_energy_striking", L.OUT_KE_A, "J", "kinetic energy of A at the end, added mass included"),
     ("kinetic_energy_struck", L.OUT_KE_B, "J", "kinetic energy of B at the end, added mass included"),
     ("radiation_damping_work_striking", L.OUT_RAD_A, "J", "work of the radiation memory force on A"),
@@ -57,6 +60,8 @@ PENETRATION_COLUMNS = [
     ("sliding_distance", L.OUT_SLIDE, "m", "path length of the tip parallel to the side during contact"),
     ("end_time", L.OUT_END_TIME, "s", "simulated time at which the run ended"),
     ("max_bending_deflection", L.OUT_MAX_BEND, "m", "largest hull-girder deflection of B at the contact point"),
+    ("crushed_volume", L.OUT_CRUSHED_VOLUME, "m3",
+     "side material the bow passed through (from the crush history), what energy–volume methods use"),
 ]
 
 PATH_COLUMNS = [

@@ -20,18 +20,18 @@ import math
 import numpy as np
 
 from ._jit import jit
-from .complementary import (beam_energy, beam_rhs, max_wave_ratio, slosh_energies, slosh_rhs,
+from .complementary import (mode_shape, beam_energy, beam_rhs, max_wave_ratio, slosh_energies, slosh_rhs,
                             slosh_wrench)
-from .contact import VIRGIN, contact_eval
+from .contact import VIRGIN, contact_eval, crushed_volume
 from .radiation import memory_force, ss_memory_force, ss_memory_rhs
 from .hydro import drag_wrench, restoring_wrench
 from .integrator import N_STAGES, dp5_error_norm, dp5_solution, dp5_stage_state
 from .layout import (SH_SS_COUNT, SH_SS_STATES, HF_RAD_A, HF_RAD_B, CD_ACTIVE, CD_VISITED, OUT_ACTIVE, OUT_COLUMNS, BEAM_P, BEAM_PD, GG_PHI_C, OUT_MAX_BEND, OUT_MAX_WAVE, SH_BEAM_L, SH_BEAM_ON,
-                     SH_BEAM_X0, SH_LCG, SH_OSC_COUNT, STATUS_SLOSH_ROOF, STATUS_BALANCE, BALANCE_LIMIT, TS_BEAM_P, TS_BEAM_PD, TS_BEND_DEFL,
+                     SH_BEAM_X0, SH_LCG, SH_OSC_COUNT, STATUS_SLOSH_ROOF, STATUS_BALANCE, STATUS_GLANCING, BALANCE_LIMIT, TS_BEAM_P, TS_BEAM_PD, TS_BEND_DEFL,
                      TS_V_MID, TS_WAVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX, CD_MX, CD_NSUM,
                      CD_GRID_OUT, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VN, CP_ANGLE, CP_DRAG,
                      CP_DT, CP_MU, CP_N_ELEMENTS, CP_N_STEPS, CP_NU, CP_OUTPUT_INTERVAL, CP_RESTORING, CP_RHO,
-                     CP_ROLL_LIMIT, CP_SLIDE, CP_SPEED, CP_STAGE_CONTACT, CP_STRUCK_SPEED, CP_X_CONTACT,
+                     CP_ROLL_LIMIT, CP_SLIDE, CP_SPEED, CP_STAGE_CONTACT, CP_MIDPOINT_CONTACT, CP_STRUCK_SPEED, CP_X_CONTACT,
                      GG_D0, GG_DU, GG_DW, GG_E1, GG_E2, GG_N, GG_NU, GG_NW, GG_O, GG_PLANE, GG_U0, GG_W0,
                      GG_Z_DECK, GG_Z_KEEL, HF_CONTACT_A, HF_CONTACT_B, HF_DRAG_A, HF_DRAG_B, HF_FRICTION_A,
                      HF_FRICTION_B, HF_VREG, N_DIAG, N_ERR_STATE, N_GRID, N_HELD, N_STATE, OUT_AVAILABLE,
@@ -46,7 +46,7 @@ from .layout import (SH_SS_COUNT, SH_SS_STATES, HF_RAD_A, HF_RAD_B, CD_ACTIVE, C
                      TS_E_DEF, TS_E_DRAG_A, TS_E_DRAG_B, TS_E_FRIC, TS_E_KIN_A, TS_E_KIN_B, TS_E_RAD_A,
                      TS_E_RAD_B, TS_E_REST, TS_E_SLOSH, TS_FN, TS_FT, TS_FX, TS_MX, TS_PEN, TS_T, TS_TIP_X,
                      TS_TIP_Y, W_BEND, W_CONTACT, W_DRAG_A, W_DRAG_B, W_FRICTION, W_RAD_A, W_RAD_B, W_REST_A,
-                     W_REST_B, W_SLOSH)
+                     W_REST_B, W_SLOSH, W_CRUSH, HF_CRUSH_A, HF_CRUSH_B, OUT_CRUSH_WORK, OUT_CRUSHED_VOLUME)
 from .rigid_body import kinetic_energy, ship_rhs, ship_rotation, wrench_power
 
 
@@ -65,6 +65,15 @@ def first_contact_point(sa, beta):
     qx = sa[SH_TIP_X] - c * rm * rm
     qy = -a * rm if cb > 0.0 else a * rm
     return qx, qy
+
+
+@jit
+def glancing(sa, beta):
+    """True when the first contact at angle β would lie on the rim of the usable bulb: the flank point
+    touching first, at r_m = a|cos β|/(2c sin β), is beyond sqrt(length/c) — the bow above or behind
+    the bulb would strike, which the paraboloid does not describe (|cot β| >= 2·sqrt(length·c)/a)."""
+    a, c = sa[SH_BOW_A], sa[SH_BOW_C]
+    return a * abs(math.cos(beta)) >= 2.0 * c * math.sin(beta) * math.sqrt(sa[SH_BOW_LEN] / c)
 
 
 @jit
@@ -147,13 +156,6 @@ def grid_geometry(sa, sb, cp, gg):
 
 
 @jit
-def mode_shape(x, length):
-    """First free–free bending mode φ(x), x from the aft end (collsim.hydro.beam's twin)."""
-    bx = 4.730040745 / length * x
-    return math.cosh(bx) + math.cos(bx) - 0.9825022146 * (math.sinh(bx) + math.sin(bx))
-
-
-@jit
 def collision_rhs(y, dydt, sa, sb, cp, osc, ss, gg, grid, held, diag, Rs, vec, wk):
     """dy/dt of the coupled system (both ships, bending mode, sloshing masses, work accumulators).
     The contact (in "step" mode) and drag forces are the held ones; the radiation memory force is
@@ -184,15 +186,17 @@ def collision_rhs(y, dydt, sa, sb, cp, osc, ss, gg, grid, held, diag, Rs, vec, w
     o_osc_b = N_STATE + 2 * int(sa[SH_OSC_COUNT])
     o_ss_a = o_osc_b + 2 * int(sb[SH_OSC_COUNT])
     o_ss_b = o_ss_a + int(sa[SH_SS_STATES])
-    slosh_wrench(osc, sa, y, o_osc_a, sloA)
-    slosh_wrench(osc, sb, y, o_osc_b, sloB)
+    momA = wk[48:54]
+    momB = wk[54:60]
+    slosh_wrench(osc, sa, y, ST_A, o_osc_a, sloA, momA)
+    slosh_wrench(osc, sb, y, ST_B, o_osc_b, sloB, momB)
     stage_memory(ss, sa, y, o_ss_a, held[HF_RAD_A:HF_RAD_A + 6], radA)
     stage_memory(ss, sb, y, o_ss_b, held[HF_RAD_B:HF_RAD_B + 6], radB)
     for i in range(6):
         totA[i] = held[HF_CONTACT_A + i] + held[HF_DRAG_A + i] + restA[i] + sloA[i] + radA[i]
         totB[i] = held[HF_CONTACT_B + i] + held[HF_DRAG_B + i] + restB[i] + sloB[i] + radB[i]
-    ship_rhs(sa, y, ST_A, totA, RA, dydt)
-    ship_rhs(sb, y, ST_B, totB, RB, dydt)
+    ship_rhs(sa, y, ST_A, totA, momA, RA, dydt)
+    ship_rhs(sb, y, ST_B, totB, momB, RB, dydt)
     damp = slosh_rhs(osc, sa, y, ST_A, o_osc_a, dydt) + slosh_rhs(osc, sb, y, ST_B, o_osc_b, dydt)
     ss_memory_rhs(ss, sa, y, ST_A, o_ss_a, dydt)
     ss_memory_rhs(ss, sb, y, ST_B, o_ss_b, dydt)
@@ -203,6 +207,9 @@ def collision_rhs(y, dydt, sa, sb, cp, osc, ss, gg, grid, held, diag, Rs, vec, w
     dydt[W_FRICTION] = -(wrench_power(held[HF_FRICTION_A:HF_FRICTION_A + 6], y, ST_A)
                          + wrench_power(held[HF_FRICTION_B:HF_FRICTION_B + 6], y, ST_B)
                          + gg[GG_PHI_C] * held[HF_FRICTION_B + 1] * y[BEAM_PD])
+    dydt[W_CRUSH] = -(wrench_power(held[HF_CRUSH_A:HF_CRUSH_A + 6], y, ST_A)
+                      + wrench_power(held[HF_CRUSH_B:HF_CRUSH_B + 6], y, ST_B)
+                      + gg[GG_PHI_C] * held[HF_CRUSH_B + 1] * y[BEAM_PD])
     dydt[W_DRAG_A] = -wrench_power(held[HF_DRAG_A:HF_DRAG_A + 6], y, ST_A)
     dydt[W_DRAG_B] = -wrench_power(held[HF_DRAG_B:HF_DRAG_B + 6], y, ST_B)
     dydt[W_REST_A] = -wrench_power(restA, y, ST_A)
@@ -367,13 +374,14 @@ def simulate_case(sa, sb, cp, osc, mem, ss, out, path, ts):
     y = np.zeros(n_state)
     ynew = np.zeros(n_state)
     ytmp = np.zeros(n_state)
+    yev = np.zeros(n_state)
     K = np.zeros((N_STAGES, n_state))
     held = np.zeros(N_HELD)
     diag = np.zeros(N_DIAG)
     gg = np.zeros(N_GRID)
     Rs = np.zeros((3, 3, 3))
     vec = np.zeros(32)
-    wk = np.zeros(48)
+    wk = np.zeros(60)
     hist = np.empty((n_max + 1, 4))
     vh = np.zeros((2, 6, n_max + 1))          # velocity history for the radiation memory
     initial_state(sa, sb, cp, y)
@@ -411,10 +419,25 @@ def simulate_case(sa, sb, cp, osc, mem, ss, out, path, ts):
     ts_rows = 0
     n_done = 0
     t = 0.0
+    if glancing(sa, cp[CP_ANGLE]):
+        n_max = -1                      # nothing to integrate: the case is outside the bulb's range
+        status = STATUS_GLANCING
+    midpoint = cp[CP_MIDPOINT_CONTACT] > 0.5
+    if midpoint:                        # f(y0) without contact forces: the first step's predictor
+        collision_rhs(y, K[N_STAGES - 1], sa, sb, cp, osc, ss, gg, grid, held, diag, Rs, vec, wk)
     for n in range(n_max + 1):
         t = n * dt
         n_done = n
-        held[HF_VREG] = friction_vreg(y, sa, sb, cp, diag, Rs, vec, wk[0:6])
+        # the state at which contact and drag are evaluated and then held over the step: the step's
+        # start ("step", the thesis), or its midpoint predicted from the last step's final derivative
+        # (FSAL), y + ½Δt·f(y): the held force is then the midpoint value, second order in Δt
+        if midpoint:
+            for i in range(n_state):
+                yev[i] = y[i] + 0.5 * dt * K[N_STAGES - 1, i]
+        else:
+            for i in range(n_state):
+                yev[i] = y[i]
+        held[HF_VREG] = friction_vreg(yev, sa, sb, cp, diag, Rs, vec, wk[0:6])
         for i in range(6):
             vh[0, i, n] = y[ST_A + S_NU + i]
             vh[1, i, n] = y[ST_B + S_NU + i]
@@ -422,10 +445,10 @@ def simulate_case(sa, sb, cp, osc, mem, ss, out, path, ts):
             memory_force(mem, sa, vh, 0, n, dt, held[HF_RAD_A:HF_RAD_A + 6])
         if sb[SH_SS_COUNT] < 0.5:
             memory_force(mem, sb, vh, 1, n, dt, held[HF_RAD_B:HF_RAD_B + 6])
-        contact_eval(y, sa, sb, cp, gg, grid, True, held[HF_VREG], Rs, vec, held, diag)
+        contact_eval(yev, sa, sb, cp, gg, grid, True, held[HF_VREG], Rs, vec, held, diag)
         if drag_on:
-            drag_wrench(sa, y, ST_A, rho, nuv, held[HF_DRAG_A:HF_DRAG_A + 6])
-            drag_wrench(sb, y, ST_B, rho, nuv, held[HF_DRAG_B:HF_DRAG_B + 6])
+            drag_wrench(sa, yev, ST_A, rho, nuv, held[HF_DRAG_A:HF_DRAG_A + 6])
+            drag_wrench(sb, yev, ST_B, rho, nuv, held[HF_DRAG_B:HF_DRAG_B + 6])
         in_contact = diag[CD_NSUM] > 0.0
         n_columns += diag[CD_VISITED]
         n_active += diag[CD_ACTIVE]
@@ -506,6 +529,8 @@ def simulate_case(sa, sb, cp, osc, mem, ss, out, path, ts):
     out[OUT_COLUMNS] = n_columns
     out[OUT_ACTIVE] = n_active
     out[OUT_MAX_BEND] = max_bend
+    out[OUT_CRUSH_WORK] = y[W_CRUSH]
+    out[OUT_CRUSHED_VOLUME] = crushed_volume(gg, grid)
     out[OUT_BALANCE] = _energy_balance(y, sa, sb, osc, e0)
     out[OUT_MAX_BALANCE] = max(max_bal, abs(out[OUT_BALANCE]))
     if status == STATUS_OK and out[OUT_MAX_BALANCE] > BALANCE_LIMIT:     # numerics first, then the model's range

@@ -1,20 +1,35 @@
 """Complementary models evaluated in the kernel: sloshing oscillators and hull-girder bending.
 
-Sloshing (PHYSICS.md §6): each oscillating mass m_n moves along its body axis e_d relative to its
-tank by ξ; the spring k_n = m_n ω_n² and damper c_n = 2ζ m_n ω_n act between mass and tank, so the
-ship feels f = (k_n ξ + c_n ξ̇)·e_d at the tank position, and
+Sloshing (docs/model.md, *Sloshing*): each oscillating mass m_n moves along its body axis e_d
+relative to its tank by ξ; the spring k_n = m_n ω_n² and damper c_n = 2ζ m_n ω_n tie it to the tank.
+Ship and masses are one mechanical system.  With J = (e_d, r × e_d) (r the tank point, the moment arm
+kept at r: the linear model), the mass moves with velocity Jᵀν + ξ̇ along e_d, and
 
-    ξ̈ = −a_d − ω_n² ξ − 2ζ ω_n ξ̇,      a_d = e_d·(V̇ + Ω × V + Ω̇ × r + Ω × (Ω × r))
+    mass:  ξ̈ = −(Jᵀν̇ + c_d) − ω_n² ξ − 2ζ ω_n ξ̇,      c_d = e_d·(Ω × V + Ω × (Ω × r))
+    ship:  (M − Σ m_n J Jᵀ) ν̇ = F − gyro(M ν) + Σ [J (k_n ξ + c_n ξ̇ + m_n c_d) − m_n ξ̇ J̃(Ω × e_d)]
 
-with a_d the acceleration of the tank point.  The ship's own mass matrix excludes the oscillating
-masses in their direction (``collsim.pack``).  Energies: the liquid moving rigidly with its tank
-(½ m_n v_d², v_d = e_d·(V + Ω × r)) is counted with the ship's kinetic energy; the sloshing energy
-is the rest, m_n v_d ξ̇ + ½ m_n ξ̇² + ½ k_n ξ², plus the damper work.
+where M is the generalised mass with the liquid frozen (what the ship's given mass and inertia
+describe), gyro(P, H) = (Ω × P, Ω × H + V × P) the Kirchhoff terms, and J̃(f) = (f, r × f) the
+wrench of a force f at r.  So a mass leaves the ship's mass matrix with its translational *and*
+rotational share (``collsim.pack`` subtracts m_n J Jᵀ), its momentum m_n (Jᵀν) J stays in the
+gyroscopic terms (:func:`slosh_wrench` returns it), and the energy
+
+    E = ½ νᵀ (M − Σ m_n J Jᵀ) ν + Σ [½ m_n (Jᵀν + ξ̇)² + ½ k_n ξ²]
+
+changes only by the external power and the damper loss −Σ c_n ξ̇² (the two frame terms cancel:
+νᵀ J̃(Ω × e_d) = −c_d).  Stiff springs (ξ, ξ̇ → 0) give back M ν̇ = F − gyro(M ν), the frozen liquid.
+Energies: the liquid moving with its tank (½ m_n (Jᵀν)²) is counted with the ship's kinetic energy;
+the sloshing energy is the rest, m_n (Jᵀν) ξ̇ + ½ m_n ξ̇² + ½ k_n ξ², plus the damper work.
+
+Not modelled (the linear model's limits, sized in docs/model.md): the gravity component along e_d
+under roll or pitch (g·φ, g·θ) and the height of the liquid's force above or below the tank centre.
 
 Hull girder (PHYSICS.md §5): m*·p̈ + 2ζω1·m*·ṗ + ω1²·m*·p = φ(x_c)·F_y,B; the deflection φ(x_c)·p
 moves B's side at the contact (``contact.py``), and the bending energy is ½m*ṗ² + ½m*ω1²p² plus
 the damping work.
 """
+import math
+
 from ._jit import jit
 from .layout import (BEAM_P, BEAM_PD, OS_DIR, OS_FREEBOARD, OS_GROUP, OS_MASS, OS_OMEGA, OS_WALL, OS_X, OS_Y,
                      OS_Z, OS_ZETA, SH_BEAM_MSTAR, SH_BEAM_OMEGA, SH_BEAM_ON, SH_BEAM_ZETA, SH_OSC_COUNT,
@@ -22,56 +37,88 @@ from .layout import (BEAM_P, BEAM_PD, OS_DIR, OS_FREEBOARD, OS_GROUP, OS_MASS, O
 
 
 @jit
-def slosh_wrench(osc, row, y, o_osc, out):
-    """Spring + damper forces of a ship's sloshing masses on the ship, body frame, about its COG."""
-    for i in range(6):
-        out[i] = 0.0
-    start = int(row[SH_OSC_START])
-    for j in range(int(row[SH_OSC_COUNT])):
-        r = osc[start + j]
-        m, w = r[OS_MASS], r[OS_OMEGA]
-        f = m * w * w * y[o_osc + 2 * j] + 2.0 * r[OS_ZETA] * m * w * y[o_osc + 2 * j + 1]
-        rx, ry, rz = r[OS_X], r[OS_Y], r[OS_Z]
-        if r[OS_DIR] < 0.5:
-            out[0] += f
-            out[4] += rz * f
-            out[5] -= ry * f
-        else:
-            out[1] += f
-            out[3] -= rz * f
-            out[5] += rx * f
+def _osc_jacobian(s):
+    """J = (e_d, r × e_d): the mode's direction as a body-frame wrench/velocity map (6 entries as a tuple)."""
+    rx, ry, rz = s[OS_X], s[OS_Y], s[OS_Z]
+    if s[OS_DIR] < 0.5:
+        return 1.0, 0.0, 0.0, 0.0, rz, -ry
+    return 0.0, 1.0, 0.0, -rz, 0.0, rx
 
 
 @jit
-def _tank_velocity(y, o, rx, ry, rz, is_x):
-    u, v = y[o + 6], y[o + 7]
+def _centripetal(s, y, o):
+    """c_d = e_d·(Ω × V + Ω × (Ω × r)): the velocity-dependent part of the tank point's acceleration."""
+    u, v, w = y[o + 6], y[o + 7], y[o + 8]
     p, q, r = y[o + 9], y[o + 10], y[o + 11]
-    if is_x:
-        return u + q * rz - r * ry
-    return v + r * rx - p * rz
+    rx, ry, rz = s[OS_X], s[OS_Y], s[OS_Z]
+    cx = q * rz - r * ry
+    cy = r * rx - p * rz
+    cz = p * ry - q * rx
+    if s[OS_DIR] < 0.5:
+        return (q * w - r * v) + (q * cz - r * cy)
+    return (r * u - p * w) + (r * cx - p * cz)
+
+
+@jit
+def slosh_wrench(osc, row, y, o, o_osc, out, mom):
+    """What a ship's sloshing masses add to its equations of motion (body frame, about the COG).
+
+    ``out``: the wrench Σ J·(k ξ + c ξ̇ + m c_d) − m ξ̇ (Ω × e_d) at r (spring, damper, and the mass's
+    share of the frame's centripetal and Coriolis terms); ``mom``: the momentum Σ m (Jᵀν) J the masses
+    have when they move with their tanks, which the ship's gyroscopic terms must include.
+    """
+    for i in range(6):
+        out[i] = 0.0
+        mom[i] = 0.0
+    p, q, r = y[o + 9], y[o + 10], y[o + 11]
+    start = int(row[SH_OSC_START])
+    for j in range(int(row[SH_OSC_COUNT])):
+        s = osc[start + j]
+        m, w = s[OS_MASS], s[OS_OMEGA]
+        xi, xid = y[o_osc + 2 * j], y[o_osc + 2 * j + 1]
+        j0, j1, j2, j3, j4, j5 = _osc_jacobian(s)
+        f = m * w * w * xi + 2.0 * s[OS_ZETA] * m * w * xid + m * _centripetal(s, y, o)
+        vd = (j0 * y[o + 6] + j1 * y[o + 7] + j3 * p + j4 * q + j5 * r) * m
+        out[0] += j0 * f
+        out[1] += j1 * f
+        out[3] += j3 * f
+        out[4] += j4 * f
+        out[5] += j5 * f
+        mom[0] += j0 * vd
+        mom[1] += j1 * vd
+        mom[3] += j3 * vd
+        mom[4] += j4 * vd
+        mom[5] += j5 * vd
+        # − m ξ̇ (Ω × e_d) acting at the tank point r
+        if s[OS_DIR] < 0.5:
+            gx, gy, gz = 0.0, -m * xid * r, m * xid * q
+        else:
+            gx, gy, gz = m * xid * r, 0.0, -m * xid * p
+        rx, ry, rz = s[OS_X], s[OS_Y], s[OS_Z]
+        out[0] += gx
+        out[1] += gy
+        out[2] += gz
+        out[3] += ry * gz - rz * gy
+        out[4] += rz * gx - rx * gz
+        out[5] += rx * gy - ry * gx
+
+
+@jit
+def _tank_velocity(y, o, s):
+    """v_d = Jᵀν = e_d·(V + Ω × r): the tank point's velocity along the mode's direction."""
+    j0, j1, j2, j3, j4, j5 = _osc_jacobian(s)
+    return j0 * y[o + 6] + j1 * y[o + 7] + j3 * y[o + 9] + j4 * y[o + 10] + j5 * y[o + 11]
 
 
 @jit
 def slosh_rhs(osc, row, y, o, o_osc, dydt):
-    """ξ̇ and ξ̈ of a ship's oscillators; needs the ship's own accelerations already in ``dydt``.
-    Returns the damper power Σ c_n ξ̇² [W]."""
-    u, v, w = y[o + 6], y[o + 7], y[o + 8]
-    p, q, r = y[o + 9], y[o + 10], y[o + 11]
-    ud, vd = dydt[o + 6], dydt[o + 7]
-    pd, qd, rd = dydt[o + 9], dydt[o + 10], dydt[o + 11]
+    """ξ̇ and ξ̈ = −(Jᵀν̇ + c_d) − ω² ξ − 2ζω ξ̇ of a ship's oscillators; needs the ship's own
+    accelerations already in ``dydt``.  Returns the damper power Σ c_n ξ̇² [W]."""
     start = int(row[SH_OSC_START])
     power = 0.0
     for j in range(int(row[SH_OSC_COUNT])):
         s = osc[start + j]
-        rx, ry, rz = s[OS_X], s[OS_Y], s[OS_Z]
-        # Ω × r and Ω × (Ω × r)
-        cx = q * rz - r * ry
-        cy = r * rx - p * rz
-        cz = p * ry - q * rx
-        if s[OS_DIR] < 0.5:
-            a = ud + (q * w - r * v) + (qd * rz - rd * ry) + (q * cz - r * cy)
-        else:
-            a = vd + (r * u - p * w) + (rd * rx - pd * rz) + (r * cx - p * cz)
+        a = _tank_velocity(dydt, o, s) + _centripetal(s, y, o)
         om, ze = s[OS_OMEGA], s[OS_ZETA]
         xi = y[o_osc + 2 * j]
         xid = y[o_osc + 2 * j + 1]
@@ -90,7 +137,7 @@ def slosh_energies(osc, row, y, o, o_osc):
     for j in range(int(row[SH_OSC_COUNT])):
         s = osc[start + j]
         m, om = s[OS_MASS], s[OS_OMEGA]
-        vd = _tank_velocity(y, o, s[OS_X], s[OS_Y], s[OS_Z], s[OS_DIR] < 0.5)
+        vd = _tank_velocity(y, o, s)
         xi = y[o_osc + 2 * j]
         xid = y[o_osc + 2 * j + 1]
         rigid += 0.5 * m * vd * vd
@@ -142,3 +189,10 @@ def beam_energy(row, y):
         return 0.0
     om, ms = row[SH_BEAM_OMEGA], row[SH_BEAM_MSTAR]
     return 0.5 * ms * (y[BEAM_PD] ** 2 + om * om * y[BEAM_P] ** 2) + y[W_BEND]
+
+
+@jit
+def mode_shape(x, length):
+    """First free–free bending mode φ(x), x from the aft end (collsim.hydro.beam's twin)."""
+    bx = 4.730040745 / length * x
+    return math.cosh(bx) + math.cos(bx) - 0.9825022146 * (math.sinh(bx) + math.sin(bx))

@@ -36,7 +36,11 @@ Tractions on an element whose face point lies at depth δ with recorded depth D:
   springback = 0 (rigid–plastic);
 - times the element's coverage of the side plane, clamp(½ + δ/ε, 0, 1), ε the element's depth
   range (anti-aliasing: the force is continuous as elements enter and leave the foam);
-- Coulomb friction μ·σ opposite the relative sliding velocity v_t in the element plane,
+- Coulomb friction μ·σ opposite the relative sliding velocity in the element plane: on the
+  crushing part of an element, the bulb's velocity relative to B's rigid hull (the crushed foam
+  stays put); on the springing-back part, the velocity relative to the recovering material point,
+  which moves along the undeformed side's normal and follows the bulb's face (Tabri's unloading
+  rule: a straight withdrawal along the normal rubs nothing).  Both
   regularised as v_t/max(|v_t|, v_reg) with v_reg = μ·N·Δt·w_t (N the normal-force sum, w_t the
   tangential mobility of the relative motion at the contact): below v_reg the friction force is
   exactly the one that stops the relative sliding within one step (stiction), above it full
@@ -53,12 +57,17 @@ from .layout import (BEAM_P, BEAM_PD, GG_PHI_C, CD_VISITED, CD_ACTIVE, CD_DX_MAX
                      CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VN, CP_MU,
                      CP_SIGMA, CP_SPRINGBACK, GG_D0, GG_DU, GG_DW, GG_E1, GG_E2, GG_N, GG_NU, GG_NW, GG_O,
                      GG_PLANE, GG_U0, GG_W0, GG_Z_DECK, GG_Z_KEEL, HF_CONTACT_A, HF_CONTACT_B, HF_FRICTION_A,
-                     HF_FRICTION_B, SH_BOW_A, SH_BOW_B, SH_BOW_C, SH_BOW_LEN, SH_KG, SH_LCG, SH_TIP_X,
+                     HF_FRICTION_B, HF_CRUSH_A, HF_CRUSH_B, SH_BEAM_L, SH_BEAM_ON, SH_BEAM_X0, SH_BOW_A, SH_BOW_B, SH_BOW_C, SH_BOW_LEN, SH_KG, SH_LCG, SH_TIP_X,
                      SH_TIP_Z, ST_A, ST_B)
+from .complementary import mode_shape
 from .rigid_body import ship_rotation
 
 #: crush-history value of a column the bulb never reached
 VIRGIN = -1.0e300
+#: floor of nA·n (side normal · element normal) in the springback friction direction: elements whose
+#: face is within about 80° of parallel to the side normal take the recovering material's sliding
+#: with at most this obliquity
+NA_DOT_N_MIN = 0.2
 
 
 @jit
@@ -116,7 +125,28 @@ def contact_eval(y, sa, sb, cp, gg, grid, update, vreg, Rs, vec, held, diag):
         nA[i] = RBA[0, i] * gg[GG_N] + RBA[1, i] * gg[GG_N + 1] + RBA[2, i] * gg[GG_N + 2]
         RABt[i] = RBA[0, i] * t[0] + RBA[1, i] * t[1] + RBA[2, i] * t[2]
     Nx, Ny, Nz = gg[GG_N], gg[GG_N + 1], gg[GG_N + 2]
-    # hull-girder bending moves the side (and its foam) by w = φ(x_c)·p along B's y
+    # --- the bulb's deepest point along the side normal: on the section of radius r the depth is
+    # D(r) = D0 − n_x c r² + ρ r, deepest at r_m = ρ/(2 n_x c) (clamped to the usable rim)
+    nx, ny, nz = nA[0], nA[1], nA[2]
+    rho = math.sqrt((ny * a) ** 2 + (nz * b) ** 2)
+    rrim = math.sqrt(blen / c)
+    ncx = nx * c
+    if ncx > 1e-12:
+        rm = min(rho / (2.0 * ncx), rrim)
+    else:
+        rm = rrim
+    if rho > 0.0:
+        qmy = a * rm * (ny * a) / rho
+        qmz = zt + b * rm * (nz * b) / rho
+    else:
+        qmy = 0.0
+        qmz = zt
+    qmx = xt - c * rm * rm
+    # hull-girder bending moves the side (and its foam) by w = φ(x_c)·p along B's y, φ at the current
+    # contact point (the deepest bulb point: a sliding bulb moves along the girder)
+    if sb[SH_BEAM_ON] > 0.5:
+        xcb = RBA[0, 0] * qmx + RBA[0, 1] * qmy + RBA[0, 2] * qmz + t[0]
+        gg[GG_PHI_C] = mode_shape(xcb + sb[SH_BEAM_X0], sb[SH_BEAM_L])
     bend_w = gg[GG_PHI_C] * y[BEAM_P]
     bend_v = gg[GG_PHI_C] * y[BEAM_PD]
     plane = gg[GG_PLANE] + bend_w
@@ -137,24 +167,9 @@ def contact_eval(y, sa, sb, cp, gg, grid, update, vreg, Rs, vec, held, diag):
     U0y = va - VB[1] - (OB[2] * RABt[0] - OB[0] * RABt[2]) - bend_v * RBA[1, 1]
     U0z = wa - VB[2] - (OB[0] * RABt[1] - OB[1] * RABt[0]) - bend_v * RBA[1, 2]
     Wx, Wy, Wz = pa - OB[0], qa - OB[1], ra - OB[2]
-    # --- analytic depth of the bulb: D(r) = D0 − n_x c r² + ρ r on the section of radius r
-    nx, ny, nz = nA[0], nA[1], nA[2]
+    # --- analytic depth of the bulb (tip depth D0) and the penetration D(r_m)
     D0 = nx * xt + nz * zt + d_off
-    rho = math.sqrt((ny * a) ** 2 + (nz * b) ** 2)
-    rrim = math.sqrt(blen / c)
-    ncx = nx * c
-    if ncx > 1e-12:
-        rm = min(rho / (2.0 * ncx), rrim)
-    else:
-        rm = rrim
     pen = D0 - ncx * rm * rm + rho * rm
-    if rho > 0.0:
-        qmy = a * rm * (ny * a) / rho
-        qmz = zt + b * rm * (nz * b) / rho
-    else:
-        qmy = 0.0
-        qmz = zt
-    qmx = xt - c * rm * rm
     overrun = (D0 - ncx * rrim * rrim + rho * rrim) > 0.0
     # --- tip in B's frame
     ptx = RBA[0, 0] * xt + RBA[0, 2] * zt + t[0]
@@ -173,6 +188,12 @@ def contact_eval(y, sa, sb, cp, gg, grid, update, vreg, Rs, vec, held, diag):
     fMx = 0.0
     fMy = 0.0
     fMz = 0.0
+    cFx = 0.0
+    cFy = 0.0
+    cFz = 0.0
+    cMx = 0.0
+    cMy = 0.0
+    cMz = 0.0
     nsum = 0.0
     active = 0
     xmin = math.inf
@@ -335,9 +356,12 @@ def contact_eval(y, sa, sb, cp, gg, grid, update, vreg, Rs, vec, held, diag):
                 dcell = 0.125 * abs(cosa) * (abs(suu) * du * du + abs(sww) * dw * dw)
                 front = gap <= dcell
                 if front:
-                    m = cov * (adv + (1.0 - adv) * elastic)
+                    m_crush = cov * adv
+                    m_el = cov * (1.0 - adv) * elastic
                 else:
-                    m = cov * elastic
+                    m_crush = 0.0
+                    m_el = cov * elastic
+                m = m_crush + m_el
                 if m <= 0.0:
                     continue
                 # vector area S = G·ΔuΔw/(G·d), G·d = sqrt(disc)
@@ -348,11 +372,41 @@ def contact_eval(y, sa, sb, cp, gg, grid, update, vreg, Rs, vec, held, diag):
                 fnz = -pres * Gz * area
                 smag = gnorm * area
                 nsum += pres * smag
-                vtm = math.sqrt(vtx * vtx + vty * vty + vtz * vtz)
-                fk = -mu * pres * smag / max(vtm, vreg)
+                # friction: where foam is crushed it slides on the fixed crushed material (v_t); where the
+                # foam springs back, the material point recovers along the undeformed side's normal nA
+                # and follows the bulb's face, so the sliding is v − λ·nA with λ = (v·n)/(nA·n)
+                # (a straight withdrawal along nA rubs nothing); nA·n floored for grazing elements
+                fk = 0.0
+                if m_crush > 0.0:
+                    pc = sigma * m_crush * area
+                    cfx = -pc
+                    cfy = -pc * Gy
+                    cfz = -pc * Gz
+                    cFx += cfx
+                    cFy += cfy
+                    cFz += cfz
+                    cMx += qy * cfz - qz * cfy
+                    cMy += qz * cfx - qx * cfz
+                    cMz += qx * cfy - qy * cfx
+                    vtm = math.sqrt(vtx * vtx + vty * vty + vtz * vtz)
+                    fk = -mu * sigma * m_crush * smag / max(vtm, vreg)
                 ftx = fk * vtx
                 fty = fk * vty
                 ftz = fk * vtz
+                if m_el > 0.0:
+                    lam = vn / max(nx * inx + ny * iny + nz * inz, NA_DOT_N_MIN)
+                    rx_ = vx - lam * nx
+                    ry_ = vy - lam * ny
+                    rz_ = vz - lam * nz
+                    rn = rx_ * inx + ry_ * iny + rz_ * inz
+                    rx_ -= rn * inx
+                    ry_ -= rn * iny
+                    rz_ -= rn * inz
+                    vrm = math.sqrt(rx_ * rx_ + ry_ * ry_ + rz_ * rz_)
+                    fe = -mu * sigma * m_el * smag / max(vrm, vreg)
+                    ftx += fe * rx_
+                    fty += fe * ry_
+                    ftz += fe * rz_
                 fx = fnx + ftx
                 fy = fny + fty
                 fz = fnz + ftz
@@ -391,6 +445,13 @@ def contact_eval(y, sa, sb, cp, gg, grid, update, vreg, Rs, vec, held, diag):
     held[HF_FRICTION_A + 5] = fMz
     _wrench_on_b(RBA, RABt, Fx, Fy, Fz, Mx, My, Mz, held, HF_CONTACT_B)
     _wrench_on_b(RBA, RABt, fFx, fFy, fFz, fMx, fMy, fMz, held, HF_FRICTION_B)
+    held[HF_CRUSH_A] = cFx
+    held[HF_CRUSH_A + 1] = cFy
+    held[HF_CRUSH_A + 2] = cFz
+    held[HF_CRUSH_A + 3] = cMx
+    held[HF_CRUSH_A + 4] = cMy
+    held[HF_CRUSH_A + 5] = cMz
+    _wrench_on_b(RBA, RABt, cFx, cFy, cFz, cMx, cMy, cMz, held, HF_CRUSH_B)
     fbx = held[HF_CONTACT_B]
     fby = held[HF_CONTACT_B + 1]
     fbz = held[HF_CONTACT_B + 2]
@@ -432,3 +493,16 @@ def _wrench_on_b(RBA, RABt, Fx, Fy, Fz, Mx, My, Mz, held, o):
     for i in range(3):
         held[o + i] = -(RBA[i, 0] * Fx + RBA[i, 1] * Fy + RBA[i, 2] * Fz)
         held[o + 3 + i] = -(RBA[i, 0] * mx + RBA[i, 1] * my + RBA[i, 2] * mz)
+
+
+@jit
+def crushed_volume(gg, grid):
+    """Volume of side material the bulb passed through [m³]: Σ over the columns of the recorded depth
+    (positive part) / cos(column, side normal) × the column's cross-section Δu·Δw."""
+    cosa = abs(gg[GG_N] * gg[GG_D0] + gg[GG_N + 1] * gg[GG_D0 + 1] + gg[GG_N + 2] * gg[GG_D0 + 2])
+    acc = 0.0
+    for i in range(grid.shape[0]):
+        for j in range(grid.shape[1]):
+            if grid[i, j] > 0.0:
+                acc += grid[i, j]
+    return acc * gg[GG_DU] * gg[GG_DW] / cosa

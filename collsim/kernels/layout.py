@@ -114,6 +114,7 @@ CP_SPRINGBACK = _s.take()   # elastic recovery distance [m]
 CP_DRAG = _s.take()         # 1.0: drag and surge friction on
 CP_RESTORING = _s.take()    # 1.0: hydrostatic restoring on
 CP_STAGE_CONTACT = _s.take()  # 1.0: contact re-evaluated at every DP5 stage
+CP_MIDPOINT_CONTACT = _s.take()  # 1.0: contact and drag evaluated at the predicted mid-step state, held
 CP_OUTPUT_INTERVAL = _s.take()  # time-series sampling, in steps
 CP_N_ELEMENTS = _s.take()   # contact elements across the bulb at its usable length
 CP_SLIDE = _s.take()        # sliding allowance of the crush grid [m]
@@ -151,6 +152,7 @@ W_RAD_A = _s.take()         # radiation damping work (issue 3) [J]
 W_RAD_B = _s.take()
 W_SLOSH = _s.take()         # work of the sloshing dampers [J]
 W_BEND = _s.take()          # work of the hull-girder modal damping [J]
+W_CRUSH = _s.take()         # work of the normal tractions on the crushing parts of the elements [J]
 BEAM_P = _s.take()          # modal coordinate p of B's first bending mode [m]
 BEAM_PD = _s.take()         # ṗ [m/s]
 N_STATE = _s.n              # fixed part; then 2 states (ξ, ξ̇) per sloshing oscillator, A's first
@@ -162,6 +164,8 @@ HF_CONTACT_A = _s.take(6)   # contact wrench on A, A body frame (F, G about COG)
 HF_CONTACT_B = _s.take(6)   # contact wrench on B, B body frame
 HF_FRICTION_A = _s.take(6)  # friction part of the contact wrench on A
 HF_FRICTION_B = _s.take(6)
+HF_CRUSH_A = _s.take(6)     # crushing part of the normal contact wrench on A (no springback, no friction)
+HF_CRUSH_B = _s.take(6)
 HF_DRAG_A = _s.take(6)      # drag wrench on A
 HF_DRAG_B = _s.take(6)
 HF_VREG = _s.take()         # friction regularisation speed [m/s]
@@ -208,7 +212,7 @@ GG_NU = _s.take()           # number of cells
 GG_NW = _s.take()
 GG_Z_KEEL = _s.take()       # B's keel and deck, B frame z [m]
 GG_Z_DECK = _s.take()
-GG_PHI_C = _s.take()        # bending mode shape φ at the contact point
+GG_PHI_C = _s.take()        # bending mode shape φ at the current contact point (set by each contact evaluation)
 N_GRID = _s.n
 
 # ---------------------------------------------------------------- result row
@@ -249,6 +253,8 @@ OUT_MAX_WAVE = _s.take()    # max sloshing wall elevation / tank freeboard (> 1:
 OUT_MAX_BEND = _s.take()    # max |bending deflection| at the contact point [m]
 OUT_COLUMNS = _s.take()     # contact columns visited over the run (work counter for benchmarks)
 OUT_ACTIVE = _s.take()      # contact elements that carried traction, summed over the steps
+OUT_CRUSH_WORK = _s.take()  # work of the crushing tractions [J] (σ_c × crushed volume, if exact)
+OUT_CRUSHED_VOLUME = _s.take()  # side material the bow passed through, from the crush history [m3]
 N_OUT = _s.n
 
 PATH_N = 64                 # points of the resampled penetration path
@@ -294,8 +300,9 @@ STATUS_GRID_EXCEEDED = 5
 STATUS_NO_CONTACT = 6
 STATUS_SLOSH_ROOF = 7       # ran to the end, but the sloshing reached a tank roof: linear model invalid
 STATUS_BALANCE = 8          # ran to the end, but the energy balance residual exceeded BALANCE_LIMIT
+STATUS_GLANCING = 9         # not run: at this angle the bulb's rim (its usable length) meets the side first
 STATUS_NAMES = ("ok", "non_finite", "roll_limit", "bow_overrun", "max_duration", "contact_grid_exceeded",
-                "no_contact", "sloshing_roof", "energy_balance")
+                "no_contact", "sloshing_roof", "energy_balance", "glancing_angle")
 #: largest |energy balance residual| / available energy of a trusted case (the step did not resolve it)
 BALANCE_LIMIT = 0.005
 

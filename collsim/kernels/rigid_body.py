@@ -59,10 +59,12 @@ def wrench_power(w, y, o):
 
 
 @jit
-def ship_rhs(row, y, o, wrench, R, dydt):
+def ship_rhs(row, y, o, wrench, mom_extra, R, dydt):
     """Time derivatives of one ship's 12 states under the external body-frame wrench (6).
 
-    ``R`` must hold the ship's current rotation matrix (see :func:`ship_rotation`).
+    ``mom_extra`` (6) is momentum that the gyroscopic terms must include beyond M·ν (the sloshing
+    masses moving with their tanks, :func:`collsim.kernels.complementary.slosh_wrench`; zeros
+    otherwise).  ``R`` must hold the ship's current rotation matrix (see :func:`ship_rotation`).
     """
     u, v, w = y[o + 6], y[o + 7], y[o + 8]
     p, q, r = y[o + 9], y[o + 10], y[o + 11]
@@ -76,12 +78,12 @@ def ship_rhs(row, y, o, wrench, R, dydt):
     dydt[o + 4] = q * cf - r * sf
     dydt[o + 5] = (q * sf + r * cf) / ct
     # generalised momentum (P, H) = M ν
-    mom0 = 0.0
-    mom1 = 0.0
-    mom2 = 0.0
-    mom3 = 0.0
-    mom4 = 0.0
-    mom5 = 0.0
+    mom0 = mom_extra[0]
+    mom1 = mom_extra[1]
+    mom2 = mom_extra[2]
+    mom3 = mom_extra[3]
+    mom4 = mom_extra[4]
+    mom5 = mom_extra[5]
     for j in range(6):
         nj = y[o + 6 + j]
         mom0 += row[SH_M + j] * nj

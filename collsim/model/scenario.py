@@ -64,7 +64,7 @@ class Solver:
     restoring: bool = fld(True, kind=bool)
     sloshing: bool = fld(True, kind=bool)
     hull_bending: bool = fld(True, kind=bool)
-    contact_update: str = fld("step", kind=str, rule=one_of("step", "stage"))
+    contact_update: str = fld("midpoint", kind=str, rule=one_of("midpoint", "step", "stage"))
     output_interval: int = fld(1, kind=int, rule=Rule(lambda v: v >= 1, "must be >= 1"))
     contact_elements: int = fld(48, kind=int, rule=Rule(lambda v: 8 <= v <= 400, "must be in [8, 400]"),
                                 doc="integration elements across the bulb's width at its usable length")

@@ -41,6 +41,13 @@ class Bow:
         """Normalised radius sqrt(length/c) of the section at the usable length."""
         return math.sqrt(self.length / self.c)
 
+    @property
+    def glancing_angle(self) -> float:
+        """Smallest collision angle β [deg] (and 180° − β the largest) at which the bulb still meets
+        the side with its front: below it the first contact lies on the rim of the usable bulb,
+        |cot β| >= 2·sqrt(length·c)/a (``collsim.kernels.case.glancing``)."""
+        return math.degrees(math.atan(self.a / (2.0 * math.sqrt(self.length * self.c))))
+
 
 @MODEL
 class Side:
