@@ -97,6 +97,8 @@ class Result:
             f"    plastic         {e.plastic_energy:12.5g}  {pct(e.plastic_energy)}",
             f"    elastic         {e.elastic_energy:12.5g}  {pct(e.elastic_energy)}",
             f"    of which friction {e.friction_work:10.5g}  {pct(e.friction_work)}",
+            f"  crushing work     {e.crushing_work:12.5g}  (σ_c × crushed volume "
+            f"{s.struck.side.crushing_strength * p.crushed_volume:.5g}: the contact's resolution check)",
             f"  kinetic, striking {e.kinetic_energy_striking:12.5g}  {pct(e.kinetic_energy_striking)}",
             f"  kinetic, struck   {e.kinetic_energy_struck:12.5g}  {pct(e.kinetic_energy_struck)}",
             f"  drag              {e.drag_work_striking + e.drag_work_struck:12.5g}  "
@@ -106,6 +108,7 @@ class Result:
             f"  decoupled         Zhang {e.zhang_energy:.5g}, Minorsky {e.minorsky_energy:.5g}",
             "damage",
             f"  max penetration   {p.max_penetration:12.5g} m",
+            f"  crushed volume    {p.crushed_volume:12.5g} m³",
             f"  damage box        x {p.damage_x_min:.4g} … {p.damage_x_max:.4g} m from midship "
             f"(length {p.damage_length:.4g} m), z {p.damage_z_min:.4g} … {p.damage_z_max:.4g} m above keel",
             f"  tip at end        x {p.tip_x_end:.4g} m, depth {p.tip_y_end:.4g} m",

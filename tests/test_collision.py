@@ -120,8 +120,11 @@ def test_mirror_symmetric_collisions_give_equal_energy_without_rotational_asymme
     a = collsim.simulate(scenario(**{"collision.angle": 60.0, "collision.eccentricity": 0.1, **over}), timeseries=False)
     b = collsim.simulate(scenario(**{"collision.angle": 120.0, "collision.eccentricity": -0.1, **over}), timeseries=False)
     ea, eb = a.energy.iloc[0], b.energy.iloc[0]
-    assert ea.deformation_energy == pytest.approx(eb.deformation_energy, rel=1e-3)
-    assert a.penetration.iloc[0].damage_length == pytest.approx(b.penetration.iloc[0].damage_length, rel=0.02)
+    for col in ("deformation_energy", "elastic_energy", "friction_work", "crushing_work"):
+        assert ea[col] == pytest.approx(eb[col], rel=1e-9), col          # measured: 1e-15 … 4e-13
+    pa, pb = a.penetration.iloc[0], b.penetration.iloc[0]
+    for col in ("damage_length", "max_penetration", "crushed_volume"):
+        assert pa[col] == pytest.approx(pb[col], rel=1e-9), col
 
 
 def test_status_codes_bow_overrun_and_roll_limit():

@@ -14,14 +14,14 @@ from helpers import scenario
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(angle=st.floats(5.0, 175.0), ecc=st.floats(-0.35, 0.35), speed=st.floats(0.05, 1.5),
        mu=st.floats(0.0, 1.0), springback=st.floats(0.0, 0.002), struck_speed=st.floats(0.0, 0.3),
-       drag=st.booleans(), restoring=st.booleans(), stage=st.booleans(), radiation=st.sampled_from(["memory", "constant", "none"]),
+       drag=st.booleans(), restoring=st.booleans(), update=st.sampled_from(["midpoint", "step", "stage"]), radiation=st.sampled_from(["memory", "constant", "none"]),
        tank=st.one_of(st.none(), st.floats(0.3, 0.9)))
 def test_random_cases_end_with_a_status_and_balance_energy(angle, ecc, speed, mu, springback, struck_speed, drag,
-                                                            restoring, stage, radiation, tank):
+                                                            restoring, update, radiation, tank):
     over = {"collision.angle": angle, "collision.eccentricity": ecc, "collision.speed": speed,
             "collision.struck_speed": struck_speed, "struck.side.friction_coefficient": mu,
             "struck.side.springback": springback, "solver.drag": drag, "solver.restoring": restoring,
-            "solver.contact_update": "stage" if stage else "step", "solver.radiation": radiation}
+            "solver.contact_update": update, "solver.radiation": radiation}
     if tank is not None:
         over["striking.tanks"] = [{"center": [0.4, 0.0, 0.06], "size": [0.5, 0.2, 0.1], "filling": tank}]
     res = collsim.simulate(scenario(**over), timeseries=False)
@@ -36,9 +36,18 @@ def test_random_cases_end_with_a_status_and_balance_energy(angle, ecc, speed, mu
         # the available energy): a grazing 11° impact with μ = 1 gives −0.4 %, −0.07 %, +0.1 % of E_def
         # at dt, dt/2, dt/4
         assert e.friction_work - e.deformation_energy <= 0.005 * e.available_energy
+        # no energy from nowhere: the ships never leave with more than they brought
+        assert e.kinetic_energy_striking + e.kinetic_energy_struck <= 1.005 * e.available_energy
+        assert e.crushing_work >= 0.0 and p_ok(res)
         p = res.penetration.iloc[0]
         assert np.isfinite(p.max_penetration) and p.max_penetration >= 0
         assert p.contact_duration > 0
+
+
+def p_ok(res):
+    """The crushed volume is recorded wherever work was done on the side."""
+    p, e = res.penetration.iloc[0], res.energy.iloc[0]
+    return p.crushed_volume >= 0.0 and (p.crushed_volume > 0.0 or e.crushing_work == 0.0)
 
 
 def test_an_unresolved_case_is_flagged_by_its_energy_balance_and_a_finer_step_resolves_it():

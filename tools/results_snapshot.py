@@ -1,0 +1,62 @@
+"""Write, or compare against, a snapshot of every result table collsim produces for the shipped files.
+
+    python tools/results_snapshot.py write DIR     run every scenario in scenarios/ and the example grid
+                                                   sweep, store their tables in DIR
+    python tools/results_snapshot.py check DIR     run them again and compare bit for bit
+
+For refactors that must not change a number: take a snapshot before, check after.  Tables are
+compared exactly (NaN equal to NaN); the provenance metadata (version, hashes) is not compared.
+"""
+from __future__ import annotations
+
+import sys
+import tempfile
+from pathlib import Path
+
+import pandas as pd
+
+import collsim
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def tables() -> dict[str, pd.DataFrame]:
+    out = {}
+    for path in sorted((ROOT / "scenarios").glob("*.toml")):
+        if path.name.startswith("sweep_"):
+            continue
+        res = collsim.simulate(collsim.load_scenario(path))
+        for name in ("energy", "penetration", "timeseries"):
+            out[f"{path.stem}.{name}"] = getattr(res, name)
+    with tempfile.TemporaryDirectory() as tmp:
+        collsim.sweep(ROOT / "scenarios" / "sweep_grid.toml", Path(tmp) / "grid", progress=False)
+        out["sweep_grid"] = collsim.read_results(Path(tmp) / "grid").sort_values("case_id").reset_index(drop=True)
+    return out
+
+
+def main(argv: list[str]) -> int:
+    if len(argv) != 2 or argv[0] not in ("write", "check"):
+        print(__doc__)
+        return 2
+    mode, folder = argv[0], Path(argv[1])
+    now = tables()
+    if mode == "write":
+        folder.mkdir(parents=True, exist_ok=True)
+        for k, df in now.items():
+            df.to_pickle(folder / f"{k}.pkl")
+        print(f"wrote {len(now)} tables to {folder}")
+        return 0
+    bad = 0
+    for k, df in now.items():
+        ref = pd.read_pickle(folder / f"{k}.pkl")
+        try:
+            pd.testing.assert_frame_equal(df, ref, check_exact=True)
+        except AssertionError as exc:
+            bad += 1
+            print(f"DIFFERENT {k}: {str(exc).splitlines()[0:3]}")
+    print(f"{len(now) - bad} of {len(now)} tables identical bit for bit")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main(sys.argv[1:]))
