@@ -1,6 +1,6 @@
 # collsim: the two commands of the README.
 #   make example   set up .venv, run the example grid sweep into results/example-grid, print its summary
-#   make test      set up .venv and run the test suite
+#   make test      set up .venv, lint, and run the whole test suite (make test-fast: without the slow tier)
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
@@ -8,7 +8,7 @@ STAMP  := $(VENV)/.installed
 
 PEER   := .cache/capytaine_peer.json
 
-.PHONY: setup example test peer clean
+.PHONY: setup example test test-fast lint peer clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -38,8 +38,16 @@ $(PEER): $(STAMP) .venv-bem/.installed tools/peer_input.py tools/capytaine_peer.
 
 peer: $(PEER)
 
-test: $(STAMP) $(PEER)
+lint: $(STAMP)
+	$(BIN)/ruff check .
+
+test: $(STAMP) $(PEER) lint
 	$(BIN)/python -m pytest -q
+
+# the edit–test loop: everything but the tests marked slow (Dask clusters, killed processes, notebooks,
+# the benchmark smoke run, the capytaine peer), which `make test` and CI always include
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -q -m "not slow"
 
 clean:
 	rm -rf $(VENV) .venv-bem .cache results .pytest_cache

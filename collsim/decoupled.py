@@ -1,4 +1,4 @@
-"""Decoupled reference models (PHYSICS.md §9): Minorsky (1959) and Zhang (1999) / Pedersen & Zhang (1998).
+"""Decoupled reference models (docs/model.md §9): Minorsky (1959) and Zhang (1999) / Pedersen & Zhang (1998).
 
 Both treat the collision as an instantaneous impact at one point and give the energy that the
 deformation must absorb; they know nothing of the force history or the motions during contact.
@@ -9,7 +9,7 @@ Each ship moves in surge, sway and yaw with the constant added-mass coefficients
 masses m(1 + a11), m(1 + a22) along its own axes and yaw inertia m k_zz²(1 + a66).  For an impulse
 I on A at the contact point (and −I on B) the relative velocity of the contact points changes by
 Δv = W·I, W = W_A + W_B, W_i = R_i diag(1/m_x, 1/m_y) R_iᵀ + r_i⊥ r_i⊥ᵀ / I_z, r⊥ = (−r_y, r_x)
-(REFERENCE.md: this avoids the sign slips of the scalar formulas).  With n the side's outward
+(docs/references.md: this avoids the sign slips of the scalar formulas).  With n the side's outward
 normal (towards A), t along the side, v0 the initial relative velocity and e the restitution:
 
 - *sticking*: the contact points end with no tangential and −e·v0_n normal relative velocity:

@@ -1,4 +1,4 @@
-"""Sweep designs: a base scenario plus parameters → a validated table of cases (FORMATS.md).
+"""Sweep designs: a base scenario plus parameters → a validated table of cases (docs/formats.md).
 
 Methods
 -------

@@ -126,7 +126,7 @@ def pack_ship(ship: Ship, scenario: Scenario, osc: np.ndarray | None = None) -> 
         if np.linalg.eigvalsh(0.5 * (m + m.T)).min() <= 0.0:
             raise ScenarioError(f"{ship.key}.gyradius", "the ship's inertia must exceed that of the sloshing "
                                 "liquid about the COG (the oscillating masses sit at their tank centres)",
-                                list(ship.gyradius), f"larger radii of gyration, or tanks nearer the COG")
+                                list(ship.gyradius), "larger radii of gyration, or tanks nearer the COG")
     row[L.SH_M:L.SH_M + 36] = m.ravel()
     row[L.SH_MINV:L.SH_MINV + 36] = np.linalg.inv(m).ravel()
     row[L.SH_C33] = hs.c33

@@ -101,16 +101,13 @@ def write_plots(result, out_dir: str | Path) -> list[Path]:
 
 
 def _save(fig, path: Path, plt) -> Path:
-    import os
-    import tempfile
+    from ._atomic import write_atomic
 
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".png", dir=path.parent)
-    os.close(fd)
     fig.tight_layout()
-    fig.savefig(tmp, dpi=110)
-    plt.close(fig)
-    os.replace(tmp, path)
-    return path
+    try:
+        return write_atomic(path, lambda tmp: fig.savefig(tmp, dpi=110, format="png"), suffix=".png")
+    finally:
+        plt.close(fig)
 
 
 def write_hydro_plots(name: str, hh, out_dir: str | Path) -> list[Path]:

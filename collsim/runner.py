@@ -1,6 +1,6 @@
 """Sweep runner: chunking, executors (local, Dask), manifest, resume, progress.
 
-Output folder (FORMATS.md)::
+Output folder (docs/outputs.md)::
 
     DIR/manifest.json            collsim version, sweep and base-scenario hashes, seed, chunk list + states
     DIR/cases/part-00000.parquet     case_id, status, every swept key, scenario_hash
@@ -28,7 +28,6 @@ from __future__ import annotations
 import json
 import os
 import sys
-import tempfile
 import time
 from collections import Counter
 from dataclasses import dataclass, field
@@ -40,6 +39,7 @@ import pandas as pd
 from . import __version__
 from .decoupled import decoupled_columns
 from .errors import OutputError, ScenarioError
+from ._atomic import write_atomic
 from .io import energy_table, penetration_table, write_table_atomic
 from .io.schema import cases_table
 from .kernels import layout as L
@@ -101,10 +101,11 @@ class Progress:
 
 
 def _write_json_atomic(obj, path: Path):
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    with os.fdopen(fd, "w") as fh:
-        json.dump(obj, fh, indent=1, sort_keys=True)
-    os.replace(tmp, path)
+    def write(tmp):
+        with open(tmp, "w") as fh:
+            json.dump(obj, fh, indent=1, sort_keys=True)
+
+    write_atomic(path, write)
 
 
 def _chunks(n: int, size: int) -> list[dict]:

@@ -56,8 +56,8 @@ class ContactHarness:
         self.grid = np.full((nu, nw), VIRGIN)
         self.held = np.zeros(L.N_HELD)
         self.diag = np.zeros(L.N_DIAG)
-        self.Rs = np.zeros((3, 3, 3))
-        self.vec = np.zeros(32)
+        self.Rs = np.zeros((L.N_ROT, 3, 3))
+        self.cs = np.zeros(L.N_CS)
         self.beta = self.cp[L.CP_ANGLE]
         self.axis = np.array([math.cos(self.beta), -math.sin(self.beta), 0.0])   # A's x axis, inertial = B frame
 
@@ -74,7 +74,7 @@ class ContactHarness:
         return y
 
     def eval(self, y, update=True, vreg=1e-12):
-        contact_eval(y, self.sa, self.sb, self.cp, self.gg, self.grid, update, vreg, self.Rs, self.vec,
+        contact_eval(y, self.sa, self.sb, self.cp, self.gg, self.grid, update, vreg, self.Rs, self.cs,
                      self.held, self.diag)
         f_b = self.held[L.HF_CONTACT_B:L.HF_CONTACT_B + 3].copy()    # force on B, B frame
         return f_b, self.diag.copy()

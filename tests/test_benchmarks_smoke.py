@@ -3,7 +3,11 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from helpers import ROOT
+
+pytestmark = pytest.mark.slow
 
 
 def test_quick_benchmark_runs_and_reports(tmp_path):

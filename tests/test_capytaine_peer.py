@@ -15,6 +15,8 @@ from collsim.hydro.strip import hull_hydro
 from collsim.model import Ship
 from helpers import ROOT
 
+pytestmark = pytest.mark.slow
+
 PEER = ROOT / ".cache" / "capytaine_peer.json"
 
 

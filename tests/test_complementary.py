@@ -1,4 +1,4 @@
-"""Sloshing (Graham & Rodriguez) and hull-girder bending (PHYSICS.md §5, §6): oracles, free decay,
+"""Sloshing (Graham & Rodriguez) and hull-girder bending (docs/model.md §5, §6): oracles, free decay,
 energy balance with both on, the thesis's wet/dry and bending figures."""
 import math
 

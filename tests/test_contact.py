@@ -1,4 +1,4 @@
-"""Contact-integrator oracles 1–5 of PHYSICS.md §4 at the default resolution (to 1 %), convergence as
+"""Contact-integrator oracles 1–5 of docs/model.md §4 at the default resolution (to 1 %), convergence as
 the element grid is refined, springback, and the crush history (groove, crater)."""
 import math
 

@@ -1,4 +1,4 @@
-"""Decoupled models (PHYSICS.md §9): analytic limits, Minorsky, properties, and the coupled kernel in
+"""Decoupled models (docs/model.md §9): analytic limits, Minorsky, properties, and the coupled kernel in
 the impulsive limit against Zhang."""
 import math
 

@@ -1,4 +1,4 @@
-"""Hydromechanics (PHYSICS.md §3): ITTC-1957, Hoerner drag, hydrostatics, restoring periods, drag integrals."""
+"""Hydromechanics (docs/model.md §3): ITTC-1957, Hoerner drag, hydrostatics, restoring periods, drag integrals."""
 import math
 
 import numba

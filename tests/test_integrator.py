@@ -1,4 +1,4 @@
-"""DP5 oracles (PHYSICS.md §7): one step of y' = y, scipy's RK45 step, 5th-order convergence."""
+"""DP5 oracles (docs/model.md §7): one step of y' = y, scipy's RK45 step, 5th-order convergence."""
 import math
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""Layering contract (ARCHITECTURE.md): kernels never import the model, I/O or CLI layers."""
+"""Layering contract (docs/development.md): kernels never import the model, I/O or CLI layers."""
 import ast
 import subprocess
 import sys

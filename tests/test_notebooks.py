@@ -5,6 +5,8 @@ from nbclient import NotebookClient
 
 from helpers import ROOT
 
+pytestmark = pytest.mark.slow
+
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 
 

@@ -1,4 +1,4 @@
-"""Single-run outputs: Parquet tables with FORMATS.md's columns, units, provenance; CLI and API;
+"""Single-run outputs: Parquet tables with docs/outputs.md's columns, units, provenance; CLI and API;
 the batch kernel equals single runs bit for bit."""
 import json
 import subprocess

@@ -1,4 +1,4 @@
-"""Free-motion oracles of the Kirchhoff equations (PHYSICS.md §2)."""
+"""Free-motion oracles of the Kirchhoff equations (docs/model.md §2)."""
 import math
 
 import numba
@@ -59,7 +59,7 @@ def test_memory_mode_mass_is_rigid_body_mass_plus_the_strip_theory_infinite_freq
     M = pack_ship(s, scn)[L.SH_M:L.SH_M + 36].reshape(6, 6)
     expect = rigid_body_mass(s) + hull_hydro(s, env.water_density, env.gravity).A_inf
     np.testing.assert_allclose(M, expect, rtol=1e-14)
-    assert 0.1 < M[1, 1] / s.mass - 1 < 0.4          # A∞ in sway ≈ 0.2 m (PHYSICS.md), not the 0.85 of "constant"
+    assert 0.1 < M[1, 1] / s.mass - 1 < 0.4          # A∞ in sway ≈ 0.2 m (docs/model.md), not the 0.85 of "constant"
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3])

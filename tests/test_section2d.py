@@ -34,7 +34,7 @@ def test_principal_value_integral_of_the_green_function_in_closed_form(Y, X):
 
 
 def test_infinite_frequency_rectangles_and_semicircle():
-    expected = {1.0: (0.6658, 0.7503), 2.0: (2.3769, 0.7739), 4.0: (8.5684, 0.7932)}   # REFERENCE.md
+    expected = {1.0: (0.6658, 0.7503), 2.0: (2.3769, 0.7739), 4.0: (8.5684, 0.7932)}   # docs/references.md
     for b, (a33, a22) in expected.items():
         r = solve_section(rectangle(b, 1.0), None, rho=1.0)
         assert r["a33"] == pytest.approx(a33, rel=2e-3)

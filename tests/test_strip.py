@@ -22,7 +22,7 @@ def test_box_barge_infinite_frequency_sway_added_mass_against_capytaine(tmp_path
     monkeypatch.setenv("COLLSIM_CACHE_DIR", str(tmp_path))
     b = box()
     h = hull_hydro(b, 1025.0, 9.81, n_stations=8, n_freq=6)
-    # REFERENCE.md: capytaine 3.0, 100 × 20 × 5 m box, sway A∞ ≈ 0.20 of the mass
+    # docs/references.md: capytaine 3.0, 100 × 20 × 5 m box, sway A∞ ≈ 0.20 of the mass
     assert h.A_inf[1, 1] / b.mass == pytest.approx(0.20, abs=0.02)
     assert np.all(np.diag(h.A_inf)[1:] > 0)
     np.testing.assert_allclose(h.A_inf, h.A_inf.T)

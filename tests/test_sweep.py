@@ -168,6 +168,7 @@ def _done_chunks(out: Path) -> int:
         return 0
 
 
+@pytest.mark.slow
 def test_sigkill_midway_then_resume_gives_exactly_the_uninterrupted_dataset(tmp_path):
     sweep = write_sweep(tmp_path, SLOW)
     out = tmp_path / "killed"
@@ -189,6 +190,7 @@ def test_sigkill_midway_then_resume_gives_exactly_the_uninterrupted_dataset(tmp_
     pd.testing.assert_frame_equal(collsim.read_results(out), collsim.read_results(tmp_path / "clean"))
 
 
+@pytest.mark.slow
 def test_dask_executor_gives_the_same_dataset_and_survives_a_killed_worker(tmp_path):
     distributed = pytest.importorskip("distributed")
     sweep = write_sweep(tmp_path, SLOW)

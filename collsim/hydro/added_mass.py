@@ -1,8 +1,8 @@
-"""Constant added mass (``radiation = "constant"``) and the 6×6 generalised mass (PHYSICS.md §2, §3).
+"""Constant added mass (``radiation = "constant"``) and the 6×6 generalised mass (docs/model.md §2, §3).
 
 ``added_mass = [a11, a22, a33, a44, a55, a66]``: surge, sway, heave as fractions of the mass; roll,
 pitch, yaw as fractions of the rigid-body inertia m·k².  Minorsky's and the decoupled models'
-assumption; the memory mode (issue 3) replaces it by A_inf and the retardation functions.
+assumption; the memory mode replaces it by A_inf and the retardation functions.
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""First horizontal bending mode of a free–free Euler–Bernoulli beam (PHYSICS.md §5).
+"""First horizontal bending mode of a free–free Euler–Bernoulli beam (docs/model.md §5).
 
 βL = 4.730040745, σ = 0.9825022146, φ(x) = cosh βx + cos βx − σ(sinh βx + sin βx) with x from the
 aft end; φ(0) = φ(L) = 2 and ∫φ² dx = L, nodes at 0.22415 L and 0.77585 L.  With μ the mass per

@@ -1,4 +1,4 @@
-"""Linear hydrostatics of a ship about its even-keel equilibrium (PHYSICS.md §3).
+"""Linear hydrostatics of a ship about its even-keel equilibrium (docs/model.md §3).
 
 Inputs are the ship's main dimensions, mass, KG and optional form coefficients; missing values are
 estimated by standard formulas (each named below, and exact for a box):

@@ -1,6 +1,6 @@
 """Surge friction (ITTC-1957) and sway/yaw cross-flow drag coefficients (Hoerner).
 
-PHYSICS.md §3.  The kernels evaluate the same formulas (``collsim.kernels.hydro``); these NumPy
+docs/model.md §3.  The kernels evaluate the same formulas (``collsim.kernels.hydro``); these NumPy
 versions serve precomputation, documentation and tests.
 """
 from __future__ import annotations

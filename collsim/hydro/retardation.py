@@ -1,4 +1,4 @@
-"""Retardation functions and the Ogilvie relation (PHYSICS.md §3; Cummins 1962, Ogilvie 1964).
+"""Retardation functions and the Ogilvie relation (docs/model.md §3; Cummins 1962, Ogilvie 1964).
 
     K(t) = (2/π) ∫0^∞ B(ω) cos(ωt) dω
     A(ω) = A∞ − (1/ω) ∫0^∞ K(t) sin(ωt) dt

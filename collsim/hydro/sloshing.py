@@ -1,5 +1,5 @@
 """Graham & Rodriguez (1952) equivalent mechanical model of sloshing in a rectangular tank
-(PHYSICS.md §6), per tank and horizontal direction (surge: the tank's length, sway: its breadth).
+(docs/model.md §6), per tank and horizontal direction (surge: the tank's length, sway: its breadth).
 
 For water depth h in a tank of length l (along the direction), modes n = 1..N, k_n = (2n−1)π/l::
 

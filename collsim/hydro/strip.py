@@ -1,4 +1,4 @@
-"""Strip theory: a ship's 6×6 added mass A(ω), damping B(ω) and A∞ from 2-D sections (PHYSICS.md §3.1).
+"""Strip theory: a ship's 6×6 added mass A(ω), damping B(ω) and A∞ from 2-D sections (docs/model.md §3.1).
 
 Sections.  Unless the user gives them, stations along the waterline are derived from the main
 dimensions: draught T throughout, sectional area coefficient σ = C_M (midship coefficient; the
@@ -35,6 +35,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from .._atomic import write_atomic
 
 from .lewis import lewis_section
 from .retardation import ogilvie_added_mass, retardation
@@ -223,10 +225,8 @@ def hull_hydro(ship, rho: float, g: float, n_stations: int = 12, n_freq: int = 6
     hh = HullHydro(omega=omegas, A=A, B=Bm, A_inf=Ai, stations=st)
     if cache:
         try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            tmp = path.with_suffix(f".{os.getpid()}.tmp.npz")
-            np.savez(tmp, omega=omegas, A=A, B=Bm, A_inf=Ai, stations=st)
-            os.replace(tmp, path)
+            write_atomic(path, lambda tmp: np.savez(tmp, omega=omegas, A=A, B=Bm, A_inf=Ai, stations=st),
+                         suffix=".tmp.npz")
             _LOADED[path] = hh
         except OSError:
             pass

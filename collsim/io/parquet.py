@@ -6,34 +6,21 @@ run leaves no partial result under a final name.
 """
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from .._atomic import FolderError, write_atomic
 from ..errors import OutputError
 
 
 def write_table_atomic(table: pa.Table, path: str | Path) -> Path:
-    path = Path(path)
+    """Write ``table`` to ``path`` (zstd Parquet) atomically (:func:`collsim._atomic.write_atomic`)."""
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    except OSError as exc:
-        raise OutputError(f"{path.parent}: cannot write results there: {exc.strerror or exc}") from None
-    os.close(fd)
-    try:
-        pq.write_table(table, tmp, compression="zstd")
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-    return path
+        return write_atomic(path, lambda tmp: pq.write_table(table, tmp, compression="zstd"))
+    except FolderError as exc:
+        raise OutputError(f"{Path(path).parent}: cannot write results there: {exc.strerror or exc}") from None
 
 
 def read_metadata(path: str | Path) -> dict:

@@ -1,4 +1,4 @@
-"""The one schema module: every result column, its type, unit and meaning (FORMATS.md).
+"""The one schema module: every result column, its type, unit and meaning (docs/outputs.md).
 
 Kernels fill float arrays by slot (``collsim.kernels.layout``); the tables here name those slots.
 Units travel as Arrow field metadata (``unit``, ``description``); provenance as file metadata.

@@ -24,14 +24,14 @@ the sloshing energy is the rest, m_n (Jᵀν) ξ̇ + ½ m_n ξ̇² + ½ k_n ξ²
 Not modelled (the linear model's limits, sized in docs/model.md): the gravity component along e_d
 under roll or pitch (g·φ, g·θ) and the height of the liquid's force above or below the tank centre.
 
-Hull girder (PHYSICS.md §5): m*·p̈ + 2ζω1·m*·ṗ + ω1²·m*·p = φ(x_c)·F_y,B; the deflection φ(x_c)·p
+Hull girder (docs/model.md §5): m*·p̈ + 2ζω1·m*·ṗ + ω1²·m*·p = φ(x_c)·F_y,B; the deflection φ(x_c)·p
 moves B's side at the contact (``contact.py``), and the bending energy is ½m*ṗ² + ½m*ω1²p² plus
 the damping work.
 """
 import math
 
 from ._jit import jit
-from .layout import (BEAM_P, BEAM_PD, OS_DIR, OS_FREEBOARD, OS_GROUP, OS_MASS, OS_OMEGA, OS_WALL, OS_X, OS_Y,
+from .layout import (S_P, S_Q, S_R, S_U, S_V, S_W, BEAM_P, BEAM_PD, OS_DIR, OS_FREEBOARD, OS_GROUP, OS_MASS, OS_OMEGA, OS_WALL, OS_X, OS_Y,
                      OS_Z, OS_ZETA, SH_BEAM_MSTAR, SH_BEAM_OMEGA, SH_BEAM_ON, SH_BEAM_ZETA, SH_OSC_COUNT,
                      SH_OSC_START, W_BEND)
 
@@ -48,8 +48,8 @@ def _osc_jacobian(s):
 @jit
 def _centripetal(s, y, o):
     """c_d = e_d·(Ω × V + Ω × (Ω × r)): the velocity-dependent part of the tank point's acceleration."""
-    u, v, w = y[o + 6], y[o + 7], y[o + 8]
-    p, q, r = y[o + 9], y[o + 10], y[o + 11]
+    u, v, w = y[o + S_U], y[o + S_V], y[o + S_W]
+    p, q, r = y[o + S_P], y[o + S_Q], y[o + S_R]
     rx, ry, rz = s[OS_X], s[OS_Y], s[OS_Z]
     cx = q * rz - r * ry
     cy = r * rx - p * rz
@@ -70,7 +70,7 @@ def slosh_wrench(osc, row, y, o, o_osc, out, mom):
     for i in range(6):
         out[i] = 0.0
         mom[i] = 0.0
-    p, q, r = y[o + 9], y[o + 10], y[o + 11]
+    p, q, r = y[o + S_P], y[o + S_Q], y[o + S_R]
     start = int(row[SH_OSC_START])
     for j in range(int(row[SH_OSC_COUNT])):
         s = osc[start + j]
@@ -78,7 +78,7 @@ def slosh_wrench(osc, row, y, o, o_osc, out, mom):
         xi, xid = y[o_osc + 2 * j], y[o_osc + 2 * j + 1]
         j0, j1, j2, j3, j4, j5 = _osc_jacobian(s)
         f = m * w * w * xi + 2.0 * s[OS_ZETA] * m * w * xid + m * _centripetal(s, y, o)
-        vd = (j0 * y[o + 6] + j1 * y[o + 7] + j3 * p + j4 * q + j5 * r) * m
+        vd = (j0 * y[o + S_U] + j1 * y[o + S_V] + j3 * p + j4 * q + j5 * r) * m
         out[0] += j0 * f
         out[1] += j1 * f
         out[3] += j3 * f
@@ -107,7 +107,7 @@ def slosh_wrench(osc, row, y, o, o_osc, out, mom):
 def _tank_velocity(y, o, s):
     """v_d = Jᵀν = e_d·(V + Ω × r): the tank point's velocity along the mode's direction."""
     j0, j1, j2, j3, j4, j5 = _osc_jacobian(s)
-    return j0 * y[o + 6] + j1 * y[o + 7] + j3 * y[o + 9] + j4 * y[o + 10] + j5 * y[o + 11]
+    return j0 * y[o + S_U] + j1 * y[o + S_V] + j3 * y[o + S_P] + j4 * y[o + S_Q] + j5 * y[o + S_R]
 
 
 @jit

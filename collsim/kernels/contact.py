@@ -1,4 +1,4 @@
-"""Contact between A's rigid bulb and B's crushable side (PHYSICS.md §4).
+"""Contact between A's rigid bulb and B's crushable side (docs/model.md §4).
 
 Geometry
 --------
@@ -44,22 +44,41 @@ Tractions on an element whose face point lies at depth δ with recorded depth D:
   regularised as v_t/max(|v_t|, v_reg) with v_reg = μ·N·Δt·w_t (N the normal-force sum, w_t the
   tangential mobility of the relative motion at the contact): below v_reg the friction force is
   exactly the one that stops the relative sliding within one step (stiction), above it full
-  Coulomb sliding.  This is the documented regularisation PHYSICS.md allows in place of Tabri's
+  Coulomb sliding.  This is the documented regularisation docs/model.md allows in place of Tabri's
   acceleration-direction rule; it has no chatter with a force held over the step.
 
 The wrench on A is Σ f_k and Σ q_k × f_k about A's COG; B gets the opposite force and its moment
 about B's COG, each in its own body frame.
+
+Structure (one evaluation)::
+
+    contact_eval
+      contact_frame      pose of the grid and the side in A's frame, the deepest bulb point, the
+                         girder's deflection there, the relative velocity field   → scratch CS_*
+      immersed_radius    section radius r* where the bulb leaves the side plane (none: no contact)
+      footprint_box      the columns that can be in contact
+      column_traction    per column: face_point (where the bulb's front meets the column),
+                         coverage, advancing_fraction, traction_parts, friction, accumulate
+      write_contact      wrenches on both ships (held slots) and diagnostics (CD_*)
+
+A new bow shape replaces face_point and the deepest-point/immersed-radius closed forms; a new side
+model replaces traction_parts.
 """
+
 import math
 
 from ._jit import jit
-from .layout import (BEAM_P, BEAM_PD, GG_PHI_C, CD_VISITED, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX, CD_GRID_OUT,
-                     CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VN, CP_MU,
-                     CP_SIGMA, CP_SPRINGBACK, GG_D0, GG_DU, GG_DW, GG_E1, GG_E2, GG_N, GG_NU, GG_NW, GG_O,
-                     GG_PLANE, GG_U0, GG_W0, GG_Z_DECK, GG_Z_KEEL, HF_CONTACT_A, HF_CONTACT_B, HF_FRICTION_A,
-                     HF_FRICTION_B, HF_CRUSH_A, HF_CRUSH_B, SH_BEAM_L, SH_BEAM_ON, SH_BEAM_X0, SH_BOW_A, SH_BOW_B, SH_BOW_C, SH_BOW_LEN, SH_KG, SH_LCG, SH_TIP_X,
-                     SH_TIP_Z, ST_A, ST_B)
 from .complementary import mode_shape
+from .layout import (S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
+                     CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VISITED,
+                     CD_VN, CP_DT, CP_MU, CP_SIGMA, CP_SPEED, CP_SPRINGBACK, CS_ACTIVE, CS_ALPHA, CS_CF, CS_CM,
+                     CS_COSA, CS_D0, CS_DA, CS_DEPTH_O, CS_DN, CS_E1, CS_E2, CS_F, CS_FF, CS_FM, CS_M, CS_NA,
+                     CS_NCX, CS_H11, CS_H22, CS_IA2, CS_IB2, CS_NE1, CS_NE2, CS_NSUM, CS_OB, CS_Q0, CS_QM, CS_RABT, CS_RHO, CS_RM, CS_T, CS_U0,
+                     CS_VB, CS_W, CS_XMAX, CS_XMIN, CS_ZMAX, CS_ZMIN, GG_D0, GG_DU, GG_DW, GG_E1, GG_E2, GG_N,
+                     GG_NU, GG_NW, GG_O, GG_PHI_C, GG_PLANE, GG_U0, GG_W0, GG_Z_DECK, GG_Z_KEEL, HF_CONTACT_A,
+                     HF_CONTACT_B, HF_CRUSH_A, HF_CRUSH_B, HF_FRICTION_A, HF_FRICTION_B, R_A, R_B, R_BA,
+                     SH_BEAM_L, SH_BEAM_ON, SH_BEAM_X0, SH_BOW_A, SH_BOW_B, SH_BOW_C, SH_BOW_LEN, SH_KG, SH_LCG,
+                     SH_MINV, SH_TIP_X, SH_TIP_Z, ST_A, ST_B)
 from .rigid_body import ship_rotation
 
 #: crush-history value of a column the bulb never reached
@@ -79,405 +98,495 @@ def relative_pose(y, RA, RB, RBA, t):
         for j in range(3):
             RBA[i, j] = RB[0, i] * RA[0, j] + RB[1, i] * RA[1, j] + RB[2, i] * RA[2, j]
     d0 = y[ST_A] - y[ST_B]
-    d1 = y[ST_A + 1] - y[ST_B + 1]
-    d2 = y[ST_A + 2] - y[ST_B + 2]
+    d1 = y[ST_A + S_Y] - y[ST_B + S_Y]
+    d2 = y[ST_A + S_Z] - y[ST_B + S_Z]
     for i in range(3):
         t[i] = RB[0, i] * d0 + RB[1, i] * d1 + RB[2, i] * d2
 
 
 @jit
-def contact_eval(y, sa, sb, cp, gg, grid, update, vreg, Rs, vec, held, diag):
-    """Contact wrenches on both ships at state ``y`` (see the module docstring).
-
-    ``Rs`` is a (3, 3, 3) scratch array, ``vec`` a scratch of at least 32 floats.  Writes the held
-    contact and friction wrenches into ``held`` and diagnostics into ``diag``; with ``update`` the
-    crush history ``grid`` is advanced to this state.
-    """
-    a = sa[SH_BOW_A]
-    b = sa[SH_BOW_B]
-    c = sa[SH_BOW_C]
-    blen = sa[SH_BOW_LEN]
-    xt = sa[SH_TIP_X]
-    zt = sa[SH_TIP_Z]
-    ia2 = 1.0 / (a * a)
-    ib2 = 1.0 / (b * b)
-    sigma = cp[CP_SIGMA]
-    mu = cp[CP_MU]
-    sb_dist = cp[CP_SPRINGBACK]
-    RA = Rs[0]
-    RB = Rs[1]
-    RBA = Rs[2]
-    t = vec[0:3]
-    relative_pose(y, RA, RB, RBA, t)
-    # --- grid vectors, column direction and plane in A's frame (q = RBAᵀ (p − t))
-    ox, oy, oz = gg[GG_O], gg[GG_O + 1], gg[GG_O + 2]
-    Q0 = vec[3:6]
-    E1 = vec[6:9]
-    E2 = vec[9:12]
-    dA = vec[12:15]
-    nA = vec[15:18]
-    RABt = vec[18:21]
-    for i in range(3):
-        Q0[i] = RBA[0, i] * (ox - t[0]) + RBA[1, i] * (oy - t[1]) + RBA[2, i] * (oz - t[2])
-        E1[i] = RBA[0, i] * gg[GG_E1] + RBA[1, i] * gg[GG_E1 + 1] + RBA[2, i] * gg[GG_E1 + 2]
-        E2[i] = RBA[0, i] * gg[GG_E2] + RBA[1, i] * gg[GG_E2 + 1] + RBA[2, i] * gg[GG_E2 + 2]
-        dA[i] = RBA[0, i] * gg[GG_D0] + RBA[1, i] * gg[GG_D0 + 1] + RBA[2, i] * gg[GG_D0 + 2]
-        nA[i] = RBA[0, i] * gg[GG_N] + RBA[1, i] * gg[GG_N + 1] + RBA[2, i] * gg[GG_N + 2]
-        RABt[i] = RBA[0, i] * t[0] + RBA[1, i] * t[1] + RBA[2, i] * t[2]
-    Nx, Ny, Nz = gg[GG_N], gg[GG_N + 1], gg[GG_N + 2]
-    # --- the bulb's deepest point along the side normal: on the section of radius r the depth is
-    # D(r) = D0 − n_x c r² + ρ r, deepest at r_m = ρ/(2 n_x c) (clamped to the usable rim)
-    nx, ny, nz = nA[0], nA[1], nA[2]
+def deepest_point(sa, cs):
+    """The bulb's deepest point along the side normal nA (A frame): on the section of normalised radius
+    r the depth is D(r) = D0 − n_x c r² + ρ r, deepest at r_m = ρ/(2 n_x c) (clamped to the usable
+    rim).  Writes CS_RHO, CS_NCX, CS_RM and CS_QM."""
+    a, b, c, zt = sa[SH_BOW_A], sa[SH_BOW_B], sa[SH_BOW_C], sa[SH_TIP_Z]
+    nx, ny, nz = cs[CS_NA], cs[CS_NA + 1], cs[CS_NA + 2]
     rho = math.sqrt((ny * a) ** 2 + (nz * b) ** 2)
-    rrim = math.sqrt(blen / c)
+    rrim = math.sqrt(sa[SH_BOW_LEN] / c)
     ncx = nx * c
     if ncx > 1e-12:
         rm = min(rho / (2.0 * ncx), rrim)
     else:
         rm = rrim
     if rho > 0.0:
-        qmy = a * rm * (ny * a) / rho
-        qmz = zt + b * rm * (nz * b) / rho
+        cs[CS_QM + 1] = a * rm * (ny * a) / rho
+        cs[CS_QM + 2] = zt + b * rm * (nz * b) / rho
     else:
-        qmy = 0.0
-        qmz = zt
-    qmx = xt - c * rm * rm
-    # hull-girder bending moves the side (and its foam) by w = φ(x_c)·p along B's y, φ at the current
-    # contact point (the deepest bulb point: a sliding bulb moves along the girder)
+        cs[CS_QM + 1] = 0.0
+        cs[CS_QM + 2] = zt
+    cs[CS_QM] = sa[SH_TIP_X] - c * rm * rm
+    cs[CS_RHO] = rho
+    cs[CS_NCX] = ncx
+    cs[CS_RM] = rm
+
+
+@jit
+def contact_frame(y, sa, sb, gg, Rs, cs):
+    """Everything of one evaluation that does not depend on the column: the grid vectors, column
+    direction and side normal in A's frame (q = R_BAᵀ(p − t)), the deepest bulb point, the girder's
+    deflection there (it moves the side and its foam by φ(x_c)·p along B's y: a sliding bulb moves
+    along the girder, so φ is taken at the current contact point), the side plane's depths, and the
+    relative velocity field of the bulb w.r.t. B's material, v(q) = U0 + W × q (A frame)."""
+    RBA = Rs[R_BA]
+    relative_pose(y, Rs[R_A], Rs[R_B], RBA, cs[CS_T:CS_T + 3])
+    t0, t1, t2 = cs[CS_T], cs[CS_T + 1], cs[CS_T + 2]
+    ox, oy, oz = gg[GG_O], gg[GG_O + 1], gg[GG_O + 2]
+    for i in range(3):
+        cs[CS_Q0 + i] = RBA[0, i] * (ox - t0) + RBA[1, i] * (oy - t1) + RBA[2, i] * (oz - t2)
+        cs[CS_E1 + i] = RBA[0, i] * gg[GG_E1] + RBA[1, i] * gg[GG_E1 + 1] + RBA[2, i] * gg[GG_E1 + 2]
+        cs[CS_E2 + i] = RBA[0, i] * gg[GG_E2] + RBA[1, i] * gg[GG_E2 + 1] + RBA[2, i] * gg[GG_E2 + 2]
+        cs[CS_DA + i] = RBA[0, i] * gg[GG_D0] + RBA[1, i] * gg[GG_D0 + 1] + RBA[2, i] * gg[GG_D0 + 2]
+        cs[CS_NA + i] = RBA[0, i] * gg[GG_N] + RBA[1, i] * gg[GG_N + 1] + RBA[2, i] * gg[GG_N + 2]
+        cs[CS_RABT + i] = RBA[0, i] * t0 + RBA[1, i] * t1 + RBA[2, i] * t2
+    Nx, Ny, Nz = gg[GG_N], gg[GG_N + 1], gg[GG_N + 2]
+    deepest_point(sa, cs)
     if sb[SH_BEAM_ON] > 0.5:
-        xcb = RBA[0, 0] * qmx + RBA[0, 1] * qmy + RBA[0, 2] * qmz + t[0]
+        xcb = RBA[0, 0] * cs[CS_QM] + RBA[0, 1] * cs[CS_QM + 1] + RBA[0, 2] * cs[CS_QM + 2] + t0
         gg[GG_PHI_C] = mode_shape(xcb + sb[SH_BEAM_X0], sb[SH_BEAM_L])
     bend_w = gg[GG_PHI_C] * y[BEAM_P]
     bend_v = gg[GG_PHI_C] * y[BEAM_PD]
     plane = gg[GG_PLANE] + bend_w
-    d_off = Nx * t[0] + Ny * t[1] + Nz * t[2] + plane          # depth(q) = nA·q + d_off
-    ne1 = Nx * gg[GG_E1] + Ny * gg[GG_E1 + 1] + Nz * gg[GG_E1 + 2]
-    ne2 = Nx * gg[GG_E2] + Ny * gg[GG_E2 + 1] + Nz * gg[GG_E2 + 2]
-    cosa = Nx * gg[GG_D0] + Ny * gg[GG_D0 + 1] + Nz * gg[GG_D0 + 2]
-    depth_o = Nx * ox + Ny * oy + Nz * oz + plane
-    # --- relative velocity field of the bulb w.r.t. B's material, A frame: U0 + Wr × q
-    ua, va, wa = y[ST_A + 6], y[ST_A + 7], y[ST_A + 8]
-    pa, qa, ra = y[ST_A + 9], y[ST_A + 10], y[ST_A + 11]
-    VB = vec[21:24]
-    OB = vec[24:27]
+    d_off = Nx * t0 + Ny * t1 + Nz * t2 + plane          # depth(q) = nA·q + d_off
+    cs[CS_NE1] = Nx * gg[GG_E1] + Ny * gg[GG_E1 + 1] + Nz * gg[GG_E1 + 2]
+    cs[CS_NE2] = Nx * gg[GG_E2] + Ny * gg[GG_E2 + 1] + Nz * gg[GG_E2 + 2]
+    cs[CS_COSA] = Nx * gg[GG_D0] + Ny * gg[GG_D0 + 1] + Nz * gg[GG_D0 + 2]
+    cs[CS_DEPTH_O] = Nx * ox + Ny * oy + Nz * oz + plane
+    cs[CS_D0] = cs[CS_NA] * sa[SH_TIP_X] + cs[CS_NA + 2] * sa[SH_TIP_Z] + d_off
+    dA1, dA2 = cs[CS_DA + 1], cs[CS_DA + 2]
+    a, b, c = sa[SH_BOW_A], sa[SH_BOW_B], sa[SH_BOW_C]
+    ia2 = 1.0 / (a * a)
+    ib2 = 1.0 / (b * b)
+    cs[CS_IA2] = ia2
+    cs[CS_IB2] = ib2
+    cs[CS_H11] = 2.0 * c * ia2
+    cs[CS_H22] = 2.0 * c * ib2
+    cs[CS_ALPHA] = c * (dA1 * dA1 * ia2 + dA2 * dA2 * ib2)
     for i in range(3):
-        VB[i] = RBA[0, i] * y[ST_B + 6] + RBA[1, i] * y[ST_B + 7] + RBA[2, i] * y[ST_B + 8]
-        OB[i] = RBA[0, i] * y[ST_B + 9] + RBA[1, i] * y[ST_B + 10] + RBA[2, i] * y[ST_B + 11]
-    U0x = ua - VB[0] - (OB[1] * RABt[2] - OB[2] * RABt[1]) - bend_v * RBA[1, 0]
-    U0y = va - VB[1] - (OB[2] * RABt[0] - OB[0] * RABt[2]) - bend_v * RBA[1, 1]
-    U0z = wa - VB[2] - (OB[0] * RABt[1] - OB[1] * RABt[0]) - bend_v * RBA[1, 2]
-    Wx, Wy, Wz = pa - OB[0], qa - OB[1], ra - OB[2]
-    # --- analytic depth of the bulb (tip depth D0) and the penetration D(r_m)
-    D0 = nx * xt + nz * zt + d_off
-    pen = D0 - ncx * rm * rm + rho * rm
-    overrun = (D0 - ncx * rrim * rrim + rho * rrim) > 0.0
-    # --- tip in B's frame
-    ptx = RBA[0, 0] * xt + RBA[0, 2] * zt + t[0]
-    ptz = RBA[2, 0] * xt + RBA[2, 2] * zt + t[2]
-    tip_depth = D0
-    # --- immersed radius r*: largest root of D(r) = 0 (none if the bulb is clear of the plane)
-    Fx = 0.0
-    Fy = 0.0
-    Fz = 0.0
-    Mx = 0.0
-    My = 0.0
-    Mz = 0.0
-    fFx = 0.0
-    fFy = 0.0
-    fFz = 0.0
-    fMx = 0.0
-    fMy = 0.0
-    fMz = 0.0
-    cFx = 0.0
-    cFy = 0.0
-    cFz = 0.0
-    cMx = 0.0
-    cMy = 0.0
-    cMz = 0.0
+        cs[CS_VB + i] = RBA[0, i] * y[ST_B + S_U] + RBA[1, i] * y[ST_B + S_V] + RBA[2, i] * y[ST_B + S_W]
+        cs[CS_OB + i] = RBA[0, i] * y[ST_B + S_P] + RBA[1, i] * y[ST_B + S_Q] + RBA[2, i] * y[ST_B + S_R]
+    VB, OB, RABt = cs[CS_VB:CS_VB + 3], cs[CS_OB:CS_OB + 3], cs[CS_RABT:CS_RABT + 3]
+    cs[CS_U0] = y[ST_A + S_U] - VB[0] - (OB[1] * RABt[2] - OB[2] * RABt[1]) - bend_v * RBA[1, 0]
+    cs[CS_U0 + 1] = y[ST_A + S_V] - VB[1] - (OB[2] * RABt[0] - OB[0] * RABt[2]) - bend_v * RBA[1, 1]
+    cs[CS_U0 + 2] = y[ST_A + S_W] - VB[2] - (OB[0] * RABt[1] - OB[1] * RABt[0]) - bend_v * RBA[1, 2]
+    for i in range(3):
+        cs[CS_W + i] = y[ST_A + S_P + i] - OB[i]
+
+
+@jit(inline="always")
+def load_frame(sa, sb, cp, gg, cs):
+    """Everything the column loop reads, as one tuple of scalars: the loop's helpers then take no
+    arrays (array arguments cost reference counting per call)."""
+    return (cs[CS_Q0], cs[CS_Q0 + 1], cs[CS_Q0 + 2], cs[CS_E1], cs[CS_E1 + 1], cs[CS_E1 + 2],
+            cs[CS_E2], cs[CS_E2 + 1], cs[CS_E2 + 2], cs[CS_DA], cs[CS_DA + 1], cs[CS_DA + 2],
+            cs[CS_NA], cs[CS_NA + 1], cs[CS_NA + 2], cs[CS_U0], cs[CS_U0 + 1], cs[CS_U0 + 2],
+            cs[CS_W], cs[CS_W + 1], cs[CS_W + 2], cs[CS_DEPTH_O], cs[CS_NE1], cs[CS_NE2], cs[CS_COSA],
+            cs[CS_ALPHA], cs[CS_IA2], cs[CS_IB2], cs[CS_H11], cs[CS_H22],
+            sa[SH_BOW_C], sa[SH_TIP_X], sa[SH_TIP_Z], sa[SH_BOW_LEN],
+            gg[GG_DU], gg[GG_DW], gg[GG_U0], gg[GG_W0], gg[GG_O], gg[GG_O + 2], gg[GG_E1], gg[GG_E1 + 2],
+            gg[GG_E2], gg[GG_E2 + 2], gg[GG_D0], gg[GG_D0 + 2], gg[GG_Z_KEEL], gg[GG_Z_DECK],
+            cp[CP_SIGMA], cp[CP_MU], cp[CP_SPRINGBACK], sb[SH_LCG], sb[SH_KG])
+
+
+@jit
+def immersed_radius(sa, cs):
+    """Largest root r* of D(r) = 0, clamped to the usable rim; −1 if the bulb is clear of the plane."""
+    rho, ncx, d0 = cs[CS_RHO], cs[CS_NCX], cs[CS_D0]
+    disc0 = rho * rho + 4.0 * ncx * d0
+    if ncx > 1e-12 and disc0 > 0.0:
+        return min((rho + math.sqrt(disc0)) / (2.0 * ncx), math.sqrt(sa[SH_BOW_LEN] / sa[SH_BOW_C]))
+    return -1.0
+
+
+@jit
+def footprint_box(sa, gg, RBA, cs, rstar):
+    """Columns (i0:i1, j0:j1) that can be in contact: the bounding box of the cylinder over the
+    section of radius r*, clipped to the grid (``grid_out`` if it had to be)."""
+    a, b, xt, zt = sa[SH_BOW_A], sa[SH_BOW_B], sa[SH_TIP_X], sa[SH_TIP_Z]
+    du, dw, u0, w0 = gg[GG_DU], gg[GG_DW], gg[GG_U0], gg[GG_W0]
+    nu, nw = int(gg[GG_NU]), int(gg[GG_NW])
+    e1x, e1y, e1z = gg[GG_E1], gg[GG_E1 + 1], gg[GG_E1 + 2]
+    e2x, e2y, e2z = gg[GG_E2], gg[GG_E2 + 1], gg[GG_E2 + 2]
+    ox, oy, oz = gg[GG_O], gg[GG_O + 1], gg[GG_O + 2]
+    t0, t1, t2 = cs[CS_T], cs[CS_T + 1], cs[CS_T + 2]
+    sst = sa[SH_BOW_C] * rstar * rstar
+    ucs0 = 0.0
+    ucs1 = 0.0
+    wcs0 = 0.0
+    wcs1 = 0.0
+    for k in range(2):
+        qx_ = xt - sst * k
+        px_ = RBA[0, 0] * qx_ + RBA[0, 2] * zt + t0 - ox
+        py_ = RBA[1, 0] * qx_ + RBA[1, 2] * zt + t1 - oy
+        pz_ = RBA[2, 0] * qx_ + RBA[2, 2] * zt + t2 - oz
+        uu = e1x * px_ + e1y * py_ + e1z * pz_
+        ww = e2x * px_ + e2y * py_ + e2z * pz_
+        if k == 0:
+            ucs0 = uu
+            wcs0 = ww
+        else:
+            ucs1 = uu
+            wcs1 = ww
+    a1u = e1x * RBA[0, 1] + e1y * RBA[1, 1] + e1z * RBA[2, 1]
+    a2u = e1x * RBA[0, 2] + e1y * RBA[1, 2] + e1z * RBA[2, 2]
+    a1w = e2x * RBA[0, 1] + e2y * RBA[1, 1] + e2z * RBA[2, 1]
+    a2w = e2x * RBA[0, 2] + e2y * RBA[1, 2] + e2z * RBA[2, 2]
+    hu = rstar * math.sqrt((a * a1u) ** 2 + (b * a2u) ** 2)
+    hw = rstar * math.sqrt((a * a1w) ** 2 + (b * a2w) ** 2)
+    i0 = int(math.floor((min(ucs0, ucs1) - hu - u0) / du)) - 1
+    i1 = int(math.ceil((max(ucs0, ucs1) + hu - u0) / du)) + 1
+    j0 = int(math.floor((min(wcs0, wcs1) - hw - w0) / dw)) - 1
+    j1 = int(math.ceil((max(wcs0, wcs1) + hw - w0) / dw)) + 1
+    grid_out = False
+    if i0 < 0 or j0 < 0 or i1 > nu or j1 > nw:
+        grid_out = True
+        i0 = max(i0, 0)
+        j0 = max(j0, 0)
+        i1 = min(i1, nu)
+        j1 = min(j1, nw)
+    return i0, i1, j0, j1, grid_out
+
+
+@jit(inline="always")
+def face_point(fr, uc, wc):
+    """Where column (u, w) meets the bulb's front face g = 0 (the quadratic along the column in closed
+    form).  Returns (found, s, sqrt(disc) = G·d, qx, qy, qz − z_t): s the distance along the column
+    from the grid plane, q the face point in A's frame.  ``fr``: :func:`load_frame`."""
+    (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
+     ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b) = fr
+    X = q0x + uc * e10 + wc * e20 - xt
+    Y = q0y + uc * e11 + wc * e21
+    Z = q0z + uc * e12 + wc * e22 - zt
+    beta = da0 + 2.0 * c * (Y * da1 * ia2 + Z * da2 * ib2)
+    gamma = X + c * (Y * Y * ia2 + Z * Z * ib2)
+    disc = beta * beta - 4.0 * alpha * gamma
+    if disc <= 0.0:
+        return False, 0.0, 0.0, 0.0, 0.0, 0.0
+    sq = math.sqrt(disc)
+    if beta > 0.0:
+        s = -2.0 * gamma / (beta + sq)
+    elif alpha > 0.0:
+        s = (-beta + sq) / (2.0 * alpha)
+    else:
+        return False, 0.0, 0.0, 0.0, 0.0, 0.0
+    return True, s, sq, X + xt + s * da0, Y + s * da1, Z + s * da2
+
+
+@jit(inline="always")
+def coverage(fr, depth, sq, Gy, Gz):
+    """Fraction of the element below the side plane, from its depth range over the cell and the cell-mean
+    depth of the curved face (second order).  Returns (cov, s_u, s_w, s_uu, s_ww): the face's slope and
+    curvature along the column per unit u and w."""
+    (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
+     ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b) = fr
+    gss = 2.0 * alpha
+    su = -(e10 + Gy * e11 + Gz * e12) / sq
+    sw = -(e20 + Gy * e21 + Gz * e22) / sq
+    eps = abs(ne1 + cosa * su) * du + abs(ne2 + cosa * sw) * dw
+    # curvature of the face along u and w: s_uu = −(g_uu + 2 g_us s_u + g_ss s_u²)/g_s
+    guu = h11 * e11 * e11 + h22 * e12 * e12
+    gww = h11 * e21 * e21 + h22 * e22 * e22
+    gus = h11 * e11 * da1 + h22 * e12 * da2
+    gws = h11 * e21 * da1 + h22 * e22 * da2
+    suu = -(guu + 2.0 * gus * su + gss * su * su) / sq
+    sww = -(gww + 2.0 * gws * sw + gss * sw * sw) / sq
+    if eps > 0.0:
+        cov = 0.5 + (depth + cosa * (suu * du * du + sww * dw * dw) / 24.0) / eps
+        cov = min(max(cov, 0.0), 1.0)
+    else:
+        cov = 1.0 if depth > 0.0 else 0.0
+    return cov, su, sw, suu, sww
+
+
+@jit(inline="always")
+def advancing_fraction(fr, su, sw, inx, iny, inz, gnorm, vn, vtx, vty, vtz):
+    """Part of the cell that advances into the foam (v·n > 0), v·n taken linear over the cell:
+    d(v·n)/du = (W × q_u)·n + v_t·(H q_u)/|G|, q_u = E1 + s_u d."""
+    (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
+     ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b) = fr
+    qux = e10 + su * da0
+    quy = e11 + su * da1
+    quz = e12 + su * da2
+    qwx = e20 + sw * da0
+    qwy = e21 + sw * da1
+    qwz = e22 + sw * da2
+    dvu = ((wy * quz - wz * quy) * inx + (wz * qux - wx * quz) * iny + (wx * quy - wy * qux) * inz
+           + (vty * h11 * quy + vtz * h22 * quz) / gnorm)
+    dvw = ((wy * qwz - wz * qwy) * inx + (wz * qwx - wx * qwz) * iny + (wx * qwy - wy * qwx) * inz
+           + (vty * h11 * qwy + vtz * h22 * qwz) / gnorm)
+    epsv = abs(dvu) * du + abs(dvw) * dw
+    if epsv > 0.0:
+        return min(max(0.5 + vn / epsv, 0.0), 1.0)
+    return 1.0 if vn >= 0.0 else 0.0
+
+
+@jit(inline="always")
+def traction_parts(fr, cov, adv, gap, suu, sww):
+    """The side's answer at one element (homogeneous foam of strength σ_c): the fractions of σ_c that
+    crush (the advancing part at the crushing front) and that spring back elastically,
+    σ_c·max(0, 1 − gap/springback).  "At the front": depth >= recorded depth, or behind it by no more
+    than a cell whose centre has just passed the crest of the face (the depth deficit of a curved face
+    half a cell past its crest, ⅛·|δ''|·Δ²).  Returns (m_crush, m_el, front)."""
+    (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
+     ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b) = fr
+    if springback > 0.0:
+        elastic = max(0.0, 1.0 - max(gap, 0.0) / springback)
+    else:
+        elastic = 0.0
+    dcell = 0.125 * abs(cosa) * (abs(suu) * du * du + abs(sww) * dw * dw)
+    front = gap <= dcell
+    if front:
+        return cov * adv, cov * (1.0 - adv) * elastic, True
+    return 0.0, cov * elastic, False
+
+
+@jit(inline="always")
+def friction(fr, vreg, m_crush, m_el, smag, vx, vy, vz, vn, inx, iny, inz):
+    """Friction force on the element (A frame).  Where foam is crushed the bulb slides on the fixed
+    crushed material (v_t); where the foam springs back, the material point recovers along the
+    undeformed side's normal nA and follows the bulb's face, so the sliding is v − λ·nA with
+    λ = (v·n)/(nA·n) (a straight withdrawal along nA rubs nothing; nA·n floored for grazing
+    elements).  Both regularised by v_reg (stiction)."""
+    (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
+     ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b) = fr
+    vtx = vx - vn * inx
+    vty = vy - vn * iny
+    vtz = vz - vn * inz
+    fk = 0.0
+    if m_crush > 0.0:
+        vtm = math.sqrt(vtx * vtx + vty * vty + vtz * vtz)
+        fk = -mu * sigma * m_crush * smag / max(vtm, vreg)
+    ftx = fk * vtx
+    fty = fk * vty
+    ftz = fk * vtz
+    if m_el > 0.0:
+        lam = vn / max(nx * inx + ny * iny + nz * inz, NA_DOT_N_MIN)
+        rx_ = vx - lam * nx
+        ry_ = vy - lam * ny
+        rz_ = vz - lam * nz
+        rn = rx_ * inx + ry_ * iny + rz_ * inz
+        rx_ -= rn * inx
+        ry_ -= rn * iny
+        rz_ -= rn * inz
+        vrm = math.sqrt(rx_ * rx_ + ry_ * ry_ + rz_ * rz_)
+        fe = -mu * sigma * m_el * smag / max(vrm, vreg)
+        ftx += fe * rx_
+        fty += fe * ry_
+        ftz += fe * rz_
+    return ftx, fty, ftz
+
+
+#: what column_traction returns for a column without a loaded element
+NO_ELEMENT = (False, False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+@jit(inline="always")
+def column_element(i, j, fr):
+    """The element of column (i, j): where the bulb's front meets the column and how much of the cell
+    lies below the side plane.  Returns (found, depth, cov, s, sq, qx, qy, qz − z_t, pz, s_u, s_w,
+    s_uu, s_ww); ``found`` is False without a face on the usable bulb between keel and deck."""
+    (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
+     ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b) = fr
+    uc = u0 + (i + 0.5) * du
+    wc = w0 + (j + 0.5) * dw
+    found, s, sq, qx, qy, qzr = face_point(fr, uc, wc)
+    pz = goz + uc * ge1z + wc * ge2z + s * gd0z
+    if not found or xt - qx > blen or pz < z_keel or pz > z_deck:
+        # no face, beyond the usable bulb (flagged as overrun), or above the deck / below the keel
+        return False, 0.0, 0.0, s, sq, qx, qy, qzr, pz, 0.0, 0.0, 0.0, 0.0
+    depth = depth_o + uc * ne1 + wc * ne2 + s * cosa
+    cov, su, sw, suu, sww = coverage(fr, depth, sq, 2.0 * c * qy * ia2, 2.0 * c * qzr * ib2)
+    return True, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww
+
+
+@jit(inline="always")
+def element_load(i, j, fr, vreg, dold, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww):
+    """Tractions on a covered element whose column was crushed to ``dold`` before.  Returns (loaded,
+    crushing with damage, N·|S| share, the face point q (3), the element's force (3), its friction part
+    (3), its crushing part (3), the damage point x, z (B frame), the crushing fraction)."""
+    (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
+     ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b) = fr
+    Gy = 2.0 * c * qy * ia2
+    Gz = 2.0 * c * qzr * ib2
+    # unit normal and relative velocity of the bulb point
+    gnorm = math.sqrt(1.0 + Gy * Gy + Gz * Gz)
+    inx = 1.0 / gnorm
+    iny = Gy / gnorm
+    inz = Gz / gnorm
+    qz = qzr + zt
+    vx = u0x + wy * qz - wz * qy
+    vy = u0y + wz * qx - wx * qz
+    vz = u0z + wx * qy - wy * qx
+    vn = vx * inx + vy * iny + vz * inz
+    adv = advancing_fraction(fr, su, sw, inx, iny, inz, gnorm, vn, vx - vn * inx, vy - vn * iny, vz - vn * inz)
+    m_crush, m_el, front = traction_parts(fr, cov, adv, dold - depth, suu, sww)
+    m = m_crush + m_el
+    if m <= 0.0:
+        return NO_ELEMENT
+    # vector area S = G·ΔuΔw/(G·d), G·d = sqrt(disc)
+    area = du * dw / sq
+    pres = sigma * m
+    smag = gnorm * area
+    pc = sigma * m_crush * area
+    ftx, fty, ftz = friction(fr, vreg, m_crush, m_el, smag, vx, vy, vz, vn, inx, iny, inz)
+    damaged = front and adv > 0.0 and depth > 0.0
+    px = gox + (u0 + (i + 0.5) * du) * ge1x + (w0 + (j + 0.5) * dw) * ge2x + s * gd0x + lcg_b
+    return (True, damaged, pres * smag, qx, qy, qz, -pres * area + ftx, -pres * Gy * area + fty,
+            -pres * Gz * area + ftz, ftx, fty, ftz, -pc, -pc * Gy, -pc * Gz, px, pz + kg_b, m_crush, 0.0)
+
+
+@jit(inline="always")
+def _accumulate(Fx, Fy, Fz, Mx, My, Mz, qx, qy, qz, fx, fy, fz):
+    """(F + f, M + q × f): a force f at q added to a force and its moment about A's COG."""
+    return (Fx + fx, Fy + fy, Fz + fz, Mx + (qy * fz - qz * fy), My + (qz * fx - qx * fz),
+            Mz + (qx * fy - qy * fx))
+
+
+@jit
+def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, cs):
+    """Σ over the columns of the footprint: forces and their moments about A's COG (total, friction,
+    crushing), the normal-force sum, loaded elements and the damage extents, into the CS_* slots."""
+    Fx = Fy = Fz = Mx = My = Mz = 0.0
+    fFx = fFy = fFz = fMx = fMy = fMz = 0.0
+    cFx = cFy = cFz = cMx = cMy = cMz = 0.0
     nsum = 0.0
     active = 0
-    xmin = math.inf
-    xmax = -math.inf
-    zmin = math.inf
-    zmax = -math.inf
+    xmin, xmax, zmin, zmax = math.inf, -math.inf, math.inf, -math.inf
+    for i in range(i0, i1):
+        for j in range(j0, j1):
+            found, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww = column_element(i, j, fr)
+            if not found:
+                continue
+            dold = grid[i, j]
+            if update and depth > dold:
+                grid[i, j] = depth                # the crush history
+            if cov <= 0.0:
+                continue
+            (loaded, damaged, dn, qx, qy, qz, fx, fy, fz, ftx, fty, ftz, cfx, cfy, cfz, px, pzk, m_crush,
+             _) = element_load(i, j, fr, vreg, dold, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww)
+            if not loaded:
+                continue
+            nsum += dn
+            if m_crush > 0.0:
+                cFx, cFy, cFz, cMx, cMy, cMz = _accumulate(cFx, cFy, cFz, cMx, cMy, cMz, qx, qy, qz, cfx, cfy, cfz)
+            Fx, Fy, Fz, Mx, My, Mz = _accumulate(Fx, Fy, Fz, Mx, My, Mz, qx, qy, qz, fx, fy, fz)
+            fFx, fFy, fFz, fMx, fMy, fMz = _accumulate(fFx, fFy, fFz, fMx, fMy, fMz, qx, qy, qz, ftx, fty, ftz)
+            active += 1
+            if damaged:
+                xmin = min(xmin, px)
+                xmax = max(xmax, px)
+                zmin = min(zmin, pzk)
+                zmax = max(zmax, pzk)
+    _put3(cs, CS_F, Fx, Fy, Fz)
+    _put3(cs, CS_M, Mx, My, Mz)
+    _put3(cs, CS_FF, fFx, fFy, fFz)
+    _put3(cs, CS_FM, fMx, fMy, fMz)
+    _put3(cs, CS_CF, cFx, cFy, cFz)
+    _put3(cs, CS_CM, cMx, cMy, cMz)
+    cs[CS_NSUM] = nsum
+    cs[CS_ACTIVE] = active
+    cs[CS_XMIN] = xmin
+    cs[CS_XMAX] = xmax
+    cs[CS_ZMIN] = zmin
+    cs[CS_ZMAX] = zmax
+
+
+@jit(inline="always")
+def _put3(cs, o, x, y, z):
+    cs[o] = x
+    cs[o + 1] = y
+    cs[o + 2] = z
+
+
+@jit
+def contact_eval(y, sa, sb, cp, gg, grid, update, vreg, Rs, cs, held, diag):
+    """Contact wrenches on both ships at state ``y`` (see the module docstring).
+
+    ``Rs`` is a (N_ROT, 3, 3) and ``cs`` an N_CS scratch array.  Writes the held contact, friction and
+    crushing wrenches into ``held`` and diagnostics into ``diag``; with ``update`` the crush history
+    ``grid`` is advanced to this state.
+    """
+    contact_frame(y, sa, sb, gg, Rs, cs)
+    for k in range(CS_F, CS_ACTIVE + 1):
+        cs[k] = 0.0
+    cs[CS_XMIN] = math.inf
+    cs[CS_XMAX] = -math.inf
+    cs[CS_ZMIN] = math.inf
+    cs[CS_ZMAX] = -math.inf
     grid_out = False
     visited = 0
-    disc0 = rho * rho + 4.0 * ncx * D0
-    if ncx > 1e-12 and disc0 > 0.0:
-        rstar = min((rho + math.sqrt(disc0)) / (2.0 * ncx), rrim)
-    else:
-        rstar = -1.0
+    rstar = immersed_radius(sa, cs)
     if rstar > 0.0:
-        du = gg[GG_DU]
-        dw = gg[GG_DW]
-        nu = int(gg[GG_NU])
-        nw = int(gg[GG_NW])
-        u0 = gg[GG_U0]
-        w0 = gg[GG_W0]
-        e1x, e1y, e1z = gg[GG_E1], gg[GG_E1 + 1], gg[GG_E1 + 2]
-        e2x, e2y, e2z = gg[GG_E2], gg[GG_E2 + 1], gg[GG_E2 + 2]
-        d0x, d0z = gg[GG_D0], gg[GG_D0 + 2]
-        # bounding box of the immersed cap: the cylinder over the section of radius r*
-        sst = c * rstar * rstar
-        ucs0 = 0.0
-        ucs1 = 0.0
-        wcs0 = 0.0
-        wcs1 = 0.0
-        for k in range(2):
-            qx_ = xt - sst * k
-            px_ = RBA[0, 0] * qx_ + RBA[0, 2] * zt + t[0] - ox
-            py_ = RBA[1, 0] * qx_ + RBA[1, 2] * zt + t[1] - oy
-            pz_ = RBA[2, 0] * qx_ + RBA[2, 2] * zt + t[2] - oz
-            uu = e1x * px_ + e1y * py_ + e1z * pz_
-            ww = e2x * px_ + e2y * py_ + e2z * pz_
-            if k == 0:
-                ucs0 = uu
-                wcs0 = ww
-            else:
-                ucs1 = uu
-                wcs1 = ww
-        a1u = e1x * RBA[0, 1] + e1y * RBA[1, 1] + e1z * RBA[2, 1]
-        a2u = e1x * RBA[0, 2] + e1y * RBA[1, 2] + e1z * RBA[2, 2]
-        a1w = e2x * RBA[0, 1] + e2y * RBA[1, 1] + e2z * RBA[2, 1]
-        a2w = e2x * RBA[0, 2] + e2y * RBA[1, 2] + e2z * RBA[2, 2]
-        hu = rstar * math.sqrt((a * a1u) ** 2 + (b * a2u) ** 2)
-        hw = rstar * math.sqrt((a * a1w) ** 2 + (b * a2w) ** 2)
-        i0 = int(math.floor((min(ucs0, ucs1) - hu - u0) / du)) - 1
-        i1 = int(math.ceil((max(ucs0, ucs1) + hu - u0) / du)) + 1
-        j0 = int(math.floor((min(wcs0, wcs1) - hw - w0) / dw)) - 1
-        j1 = int(math.ceil((max(wcs0, wcs1) + hw - w0) / dw)) + 1
-        if i0 < 0 or j0 < 0 or i1 > nu or j1 > nw:
-            grid_out = True
-            i0 = max(i0, 0)
-            j0 = max(j0, 0)
-            i1 = min(i1, nu)
-            j1 = min(j1, nw)
+        i0, i1, j0, j1, grid_out = footprint_box(sa, gg, Rs[R_BA], cs, rstar)
         visited = max(i1 - i0, 0) * max(j1 - j0, 0)
-        alpha = c * (dA[1] * dA[1] * ia2 + dA[2] * dA[2] * ib2)
-        h11 = 2.0 * c * ia2                      # Hessian of g: diag(0, 2c/a², 2c/b²)
-        h22 = 2.0 * c * ib2
-        gss = 2.0 * alpha
-        cell = du * dw
-        z_keel = gg[GG_Z_KEEL]
-        z_deck = gg[GG_Z_DECK]
-        lcg_b = sb[SH_LCG]
-        kg_b = sb[SH_KG]
-        for i in range(i0, i1):
-            uc = u0 + (i + 0.5) * du
-            for j in range(j0, j1):
-                wc = w0 + (j + 0.5) * dw
-                X = Q0[0] + uc * E1[0] + wc * E2[0] - xt
-                Y = Q0[1] + uc * E1[1] + wc * E2[1]
-                Z = Q0[2] + uc * E1[2] + wc * E2[2] - zt
-                beta = dA[0] + 2.0 * c * (Y * dA[1] * ia2 + Z * dA[2] * ib2)
-                gamma = X + c * (Y * Y * ia2 + Z * Z * ib2)
-                disc = beta * beta - 4.0 * alpha * gamma
-                if disc <= 0.0:
-                    continue
-                sq = math.sqrt(disc)
-                if beta > 0.0:
-                    s = -2.0 * gamma / (beta + sq)
-                elif alpha > 0.0:
-                    s = (-beta + sq) / (2.0 * alpha)
-                else:
-                    continue
-                qy = Y + s * dA[1]
-                qzr = Z + s * dA[2]
-                qx = X + xt + s * dA[0]
-                if xt - qx > blen:
-                    continue                     # beyond the usable bulb (flagged as overrun)
-                pz = oz + uc * e1z + wc * e2z + s * d0z
-                if pz < z_keel or pz > z_deck:
-                    continue                     # above the deck or below the keel: no side there
-                depth = depth_o + uc * ne1 + wc * ne2 + s * cosa
-                Gy = 2.0 * c * qy * ia2
-                Gz = 2.0 * c * qzr * ib2
-                # coverage of the side plane by this element (depth range over the cell)
-                su = -(E1[0] + Gy * E1[1] + Gz * E1[2]) / sq
-                sw = -(E2[0] + Gy * E2[1] + Gz * E2[2]) / sq
-                eps = abs(ne1 + cosa * su) * du + abs(ne2 + cosa * sw) * dw
-                # curvature of the face along u and w: s_uu = −(g_uu + 2 g_us s_u + g_ss s_u²)/g_s
-                guu = h11 * E1[1] * E1[1] + h22 * E1[2] * E1[2]
-                gww = h11 * E2[1] * E2[1] + h22 * E2[2] * E2[2]
-                gus = h11 * E1[1] * dA[1] + h22 * E1[2] * dA[2]
-                gws = h11 * E2[1] * dA[1] + h22 * E2[2] * dA[2]
-                suu = -(guu + 2.0 * gus * su + gss * su * su) / sq
-                sww = -(gww + 2.0 * gws * sw + gss * sw * sw) / sq
-                if eps > 0.0:
-                    # cell-mean depth of the curved face (second order) for boundary elements
-                    cov = 0.5 + (depth + cosa * (suu * du * du + sww * dw * dw) / 24.0) / eps
-                    cov = min(max(cov, 0.0), 1.0)
-                else:
-                    cov = 1.0 if depth > 0.0 else 0.0
-                dold = grid[i, j]
-                if update and depth > dold:
-                    grid[i, j] = depth
-                if cov <= 0.0:
-                    continue
-                # unit normal and relative velocity of the bulb point
-                gnorm = math.sqrt(1.0 + Gy * Gy + Gz * Gz)
-                inx = 1.0 / gnorm
-                iny = Gy / gnorm
-                inz = Gz / gnorm
-                qz = qzr + zt
-                vx = U0x + Wy * qz - Wz * qy
-                vy = U0y + Wz * qx - Wx * qz
-                vz = U0z + Wx * qy - Wy * qx
-                vn = vx * inx + vy * iny + vz * inz
-                vtx = vx - vn * inx
-                vty = vy - vn * iny
-                vtz = vz - vn * inz
-                # the part of the cell that advances into the foam (v·n > 0), v·n linear over the cell:
-                # d(v·n)/du = (W × q_u)·n + v_t·(H q_u)/|G|,  q_u = E1 + s_u d
-                qux = E1[0] + su * dA[0]
-                quy = E1[1] + su * dA[1]
-                quz = E1[2] + su * dA[2]
-                qwx = E2[0] + sw * dA[0]
-                qwy = E2[1] + sw * dA[1]
-                qwz = E2[2] + sw * dA[2]
-                dvu = ((Wy * quz - Wz * quy) * inx + (Wz * qux - Wx * quz) * iny + (Wx * quy - Wy * qux) * inz
-                       + (vty * h11 * quy + vtz * h22 * quz) / gnorm)
-                dvw = ((Wy * qwz - Wz * qwy) * inx + (Wz * qwx - Wx * qwz) * iny + (Wx * qwy - Wy * qwx) * inz
-                       + (vty * h11 * qwy + vtz * h22 * qwz) / gnorm)
-                epsv = abs(dvu) * du + abs(dvw) * dw
-                if epsv > 0.0:
-                    adv = min(max(0.5 + vn / epsv, 0.0), 1.0)
-                else:
-                    adv = 1.0 if vn >= 0.0 else 0.0
-                # at the crushing front the advancing part crushes, elsewhere only elastic springback
-                # acts.  "At the front": depth >= recorded depth, or behind it by no more than a cell
-                # whose centre has just passed the crest of the face (the depth deficit of a curved
-                # face half a cell past its crest, ⅛·|δ''|·Δ²)
-                gap = dold - depth
-                if sb_dist > 0.0:
-                    elastic = max(0.0, 1.0 - max(gap, 0.0) / sb_dist)
-                else:
-                    elastic = 0.0
-                dcell = 0.125 * abs(cosa) * (abs(suu) * du * du + abs(sww) * dw * dw)
-                front = gap <= dcell
-                if front:
-                    m_crush = cov * adv
-                    m_el = cov * (1.0 - adv) * elastic
-                else:
-                    m_crush = 0.0
-                    m_el = cov * elastic
-                m = m_crush + m_el
-                if m <= 0.0:
-                    continue
-                # vector area S = G·ΔuΔw/(G·d), G·d = sqrt(disc)
-                area = cell / sq
-                pres = sigma * m
-                fnx = -pres * area
-                fny = -pres * Gy * area
-                fnz = -pres * Gz * area
-                smag = gnorm * area
-                nsum += pres * smag
-                # friction: where foam is crushed it slides on the fixed crushed material (v_t); where the
-                # foam springs back, the material point recovers along the undeformed side's normal nA
-                # and follows the bulb's face, so the sliding is v − λ·nA with λ = (v·n)/(nA·n)
-                # (a straight withdrawal along nA rubs nothing); nA·n floored for grazing elements
-                fk = 0.0
-                if m_crush > 0.0:
-                    pc = sigma * m_crush * area
-                    cfx = -pc
-                    cfy = -pc * Gy
-                    cfz = -pc * Gz
-                    cFx += cfx
-                    cFy += cfy
-                    cFz += cfz
-                    cMx += qy * cfz - qz * cfy
-                    cMy += qz * cfx - qx * cfz
-                    cMz += qx * cfy - qy * cfx
-                    vtm = math.sqrt(vtx * vtx + vty * vty + vtz * vtz)
-                    fk = -mu * sigma * m_crush * smag / max(vtm, vreg)
-                ftx = fk * vtx
-                fty = fk * vty
-                ftz = fk * vtz
-                if m_el > 0.0:
-                    lam = vn / max(nx * inx + ny * iny + nz * inz, NA_DOT_N_MIN)
-                    rx_ = vx - lam * nx
-                    ry_ = vy - lam * ny
-                    rz_ = vz - lam * nz
-                    rn = rx_ * inx + ry_ * iny + rz_ * inz
-                    rx_ -= rn * inx
-                    ry_ -= rn * iny
-                    rz_ -= rn * inz
-                    vrm = math.sqrt(rx_ * rx_ + ry_ * ry_ + rz_ * rz_)
-                    fe = -mu * sigma * m_el * smag / max(vrm, vreg)
-                    ftx += fe * rx_
-                    fty += fe * ry_
-                    ftz += fe * rz_
-                fx = fnx + ftx
-                fy = fny + fty
-                fz = fnz + ftz
-                Fx += fx
-                Fy += fy
-                Fz += fz
-                Mx += qy * fz - qz * fy
-                My += qz * fx - qx * fz
-                Mz += qx * fy - qy * fx
-                fFx += ftx
-                fFy += fty
-                fFz += ftz
-                fMx += qy * ftz - qz * fty
-                fMy += qz * ftx - qx * ftz
-                fMz += qx * fty - qy * ftx
-                active += 1
-                if front and adv > 0.0 and depth > 0.0:
-                    px = ox + uc * e1x + wc * e2x + s * d0x + lcg_b
-                    pzk = pz + kg_b
-                    xmin = min(xmin, px)
-                    xmax = max(xmax, px)
-                    zmin = min(zmin, pzk)
-                    zmax = max(zmax, pzk)
-    # --- wrenches: A in A's frame; B: −R_BA F and −R_BA (M + RABt × F) about B's COG
-    held[HF_CONTACT_A] = Fx
-    held[HF_CONTACT_A + 1] = Fy
-    held[HF_CONTACT_A + 2] = Fz
-    held[HF_CONTACT_A + 3] = Mx
-    held[HF_CONTACT_A + 4] = My
-    held[HF_CONTACT_A + 5] = Mz
-    held[HF_FRICTION_A] = fFx
-    held[HF_FRICTION_A + 1] = fFy
-    held[HF_FRICTION_A + 2] = fFz
-    held[HF_FRICTION_A + 3] = fMx
-    held[HF_FRICTION_A + 4] = fMy
-    held[HF_FRICTION_A + 5] = fMz
-    _wrench_on_b(RBA, RABt, Fx, Fy, Fz, Mx, My, Mz, held, HF_CONTACT_B)
-    _wrench_on_b(RBA, RABt, fFx, fFy, fFz, fMx, fMy, fMz, held, HF_FRICTION_B)
-    held[HF_CRUSH_A] = cFx
-    held[HF_CRUSH_A + 1] = cFy
-    held[HF_CRUSH_A + 2] = cFz
-    held[HF_CRUSH_A + 3] = cMx
-    held[HF_CRUSH_A + 4] = cMy
-    held[HF_CRUSH_A + 5] = cMz
-    _wrench_on_b(RBA, RABt, cFx, cFy, cFz, cMx, cMy, cMz, held, HF_CRUSH_B)
+        integrate_footprint(i0, i1, j0, j1, grid, update, vreg, load_frame(sa, sb, cp, gg, cs), cs)
+    write_contact(sa, sb, gg, Rs[R_BA], cs, held, diag, grid_out, visited)
+
+
+@jit
+def _store_pair(cs, o_f, o_m, RBA, held, o_a, o_b):
+    """Held wrench on A (A frame, about A's COG) from the accumulators, and its reaction on B."""
+    for k in range(3):
+        held[o_a + k] = cs[o_f + k]
+        held[o_a + 3 + k] = cs[o_m + k]
+    _wrench_on_b(RBA, cs[CS_RABT:CS_RABT + 3], cs[o_f], cs[o_f + 1], cs[o_f + 2], cs[o_m], cs[o_m + 1],
+                 cs[o_m + 2], held, o_b)
+
+
+@jit
+def write_contact(sa, sb, gg, RBA, cs, held, diag, grid_out, visited):
+    """Wrenches on both ships (held slots) and the evaluation's diagnostics (CD_* slots)."""
+    _store_pair(cs, CS_F, CS_M, RBA, held, HF_CONTACT_A, HF_CONTACT_B)
+    _store_pair(cs, CS_FF, CS_FM, RBA, held, HF_FRICTION_A, HF_FRICTION_B)
+    _store_pair(cs, CS_CF, CS_CM, RBA, held, HF_CRUSH_A, HF_CRUSH_B)
+    Nx, Ny, Nz = gg[GG_N], gg[GG_N + 1], gg[GG_N + 2]
     fbx = held[HF_CONTACT_B]
     fby = held[HF_CONTACT_B + 1]
     fbz = held[HF_CONTACT_B + 2]
     fn = fbx * Nx + fby * Ny + fbz * Nz
-    diag[CD_NSUM] = nsum
+    diag[CD_NSUM] = cs[CS_NSUM]
     diag[CD_FN] = fn
     diag[CD_FT] = math.sqrt(max((fbx - fn * Nx) ** 2 + (fby - fn * Ny) ** 2 + (fbz - fn * Nz) ** 2, 0.0))
     for k in range(3):
         diag[CD_FX + k] = held[HF_CONTACT_B + k]
         diag[CD_MX + k] = held[HF_CONTACT_B + 3 + k]
-    diag[CD_PEN] = pen
-    diag[CD_TIP_X] = ptx + sb[SH_LCG]
-    diag[CD_TIP_Y] = tip_depth                 # relative to the (deflected) side
-    diag[CD_TIP_Z] = ptz + sb[SH_KG]
-    diag[CD_OVERRUN] = 1.0 if overrun else 0.0
+    xt, zt = sa[SH_TIP_X], sa[SH_TIP_Z]
+    rho, ncx, rm, d0 = cs[CS_RHO], cs[CS_NCX], cs[CS_RM], cs[CS_D0]
+    rrim = math.sqrt(sa[SH_BOW_LEN] / sa[SH_BOW_C])
+    diag[CD_PEN] = d0 - ncx * rm * rm + rho * rm
+    diag[CD_TIP_X] = RBA[0, 0] * xt + RBA[0, 2] * zt + cs[CS_T] + sb[SH_LCG]
+    diag[CD_TIP_Y] = d0                        # relative to the (deflected) side
+    diag[CD_TIP_Z] = RBA[2, 0] * xt + RBA[2, 2] * zt + cs[CS_T + 2] + sb[SH_KG]
+    diag[CD_OVERRUN] = 1.0 if (d0 - ncx * rrim * rrim + rho * rrim) > 0.0 else 0.0
     diag[CD_GRID_OUT] = 1.0 if grid_out else 0.0
-    diag[CD_ACTIVE] = active
+    diag[CD_ACTIVE] = cs[CS_ACTIVE]
     diag[CD_VISITED] = visited
-    diag[CD_DX_MIN] = xmin
-    diag[CD_DX_MAX] = xmax
-    diag[CD_DZ_MIN] = zmin
-    diag[CD_DZ_MAX] = zmax
-    vmx = U0x + Wy * qmz - Wz * qmy
-    vmy = U0y + Wz * qmx - Wx * qmz
-    vmz = U0z + Wx * qmy - Wy * qmx
-    diag[CD_VN] = vmx * nx + vmy * ny + vmz * nz
+    diag[CD_DX_MIN] = cs[CS_XMIN]
+    diag[CD_DX_MAX] = cs[CS_XMAX]
+    diag[CD_DZ_MIN] = cs[CS_ZMIN]
+    diag[CD_DZ_MAX] = cs[CS_ZMAX]
+    qmx, qmy, qmz = cs[CS_QM], cs[CS_QM + 1], cs[CS_QM + 2]
+    Wx, Wy, Wz = cs[CS_W], cs[CS_W + 1], cs[CS_W + 2]
+    vmx = cs[CS_U0] + Wy * qmz - Wz * qmy
+    vmy = cs[CS_U0 + 1] + Wz * qmx - Wx * qmz
+    vmz = cs[CS_U0 + 2] + Wx * qmy - Wy * qmx
+    diag[CD_VN] = vmx * cs[CS_NA] + vmy * cs[CS_NA + 1] + vmz * cs[CS_NA + 2]
     diag[CD_QX] = qmx
     diag[CD_QX + 1] = qmy
     diag[CD_QX + 2] = qmz
@@ -506,3 +615,63 @@ def crushed_volume(gg, grid):
             if grid[i, j] > 0.0:
                 acc += grid[i, j]
     return acc * gg[GG_DU] * gg[GG_DW] / cosa
+
+
+@jit
+def point_mobility(row, rx, ry, rz, dx, dy, dz, dn):
+    """dᵀ W d: velocity change along d at point r per unit impulse along d at r (body frame);
+    ``dn`` is a 6-float scratch."""
+    w0, w1, w2 = dx, dy, dz
+    w3 = ry * dz - rz * dy
+    w4 = rz * dx - rx * dz
+    w5 = rx * dy - ry * dx
+    for i in range(6):
+        k = SH_MINV + 6 * i
+        dn[i] = row[k] * w0 + row[k + 1] * w1 + row[k + 2] * w2 + row[k + 3] * w3 + row[k + 4] * w4 + row[k + 5] * w5
+    vx = dn[0] + dn[4] * rz - dn[5] * ry
+    vy = dn[1] + dn[5] * rx - dn[3] * rz
+    vz = dn[2] + dn[3] * ry - dn[4] * rx
+    return dx * vx + dy * vy + dz * vz
+
+
+@jit
+def friction_vreg(sa, sb, cp, diag, Rs, cs):
+    """v_reg = μ·N·Δt·w_t: the sliding speed that the friction of the last evaluation's normal-force
+    sum N would remove in one step, w_t the tangential mobility of the relative motion at the deepest
+    bulb point (both ships, added mass included), from the last evaluation's pose (CS_T, CS_NA, R_BA);
+    floored at 1e-9 × the initial speed."""
+    floor = 1e-9 * max(abs(cp[CP_SPEED]), 1e-3)
+    nsum = diag[CD_NSUM]
+    mu = cp[CP_MU]
+    if nsum <= 0.0 or mu <= 0.0:
+        return floor
+    RBA = Rs[R_BA]
+    dn = cs[CS_DN:CS_DN + 6]
+    qx, qy, qz = diag[CD_QX], diag[CD_QX + 1], diag[CD_QX + 2]
+    # two tangent directions of the side plane, A frame
+    nx, ny, nz = cs[CS_NA], cs[CS_NA + 1], cs[CS_NA + 2]
+    if abs(nz) < 0.9:
+        t1x, t1y, t1z = -ny, nx, 0.0
+    else:
+        t1x, t1y, t1z = 0.0, -nz, ny
+    tn = math.sqrt(t1x * t1x + t1y * t1y + t1z * t1z)
+    t1x, t1y, t1z = t1x / tn, t1y / tn, t1z / tn
+    t2x = ny * t1z - nz * t1y
+    t2y = nz * t1x - nx * t1z
+    t2z = nx * t1y - ny * t1x
+    # the contact point in B's frame
+    rbx = RBA[0, 0] * qx + RBA[0, 1] * qy + RBA[0, 2] * qz + cs[CS_T]
+    rby = RBA[1, 0] * qx + RBA[1, 1] * qy + RBA[1, 2] * qz + cs[CS_T + 1]
+    rbz = RBA[2, 0] * qx + RBA[2, 1] * qy + RBA[2, 2] * qz + cs[CS_T + 2]
+    wt = 0.0
+    for k in range(2):
+        if k == 0:
+            dx, dy, dz = t1x, t1y, t1z
+        else:
+            dx, dy, dz = t2x, t2y, t2z
+        bx = RBA[0, 0] * dx + RBA[0, 1] * dy + RBA[0, 2] * dz
+        by = RBA[1, 0] * dx + RBA[1, 1] * dy + RBA[1, 2] * dz
+        bz = RBA[2, 0] * dx + RBA[2, 1] * dy + RBA[2, 2] * dz
+        wt += point_mobility(sa, qx, qy, qz, dx, dy, dz, dn) + point_mobility(sb, rbx, rby, rbz, bx, by, bz, dn)
+    wt *= 0.5
+    return max(mu * nsum * cp[CP_DT] * wt, floor)

@@ -1,4 +1,4 @@
-"""Hydromechanical forces evaluated in the kernel (PHYSICS.md §3): restoring, friction, drag.
+"""Hydromechanical forces evaluated in the kernel (docs/model.md §3): restoring, friction, drag.
 
 All return body-frame wrenches (F_x, F_y, F_z, K, M, N) written into a caller-owned array.
 """
@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from ._jit import jit
-from .layout import (S_NU, SH_C33, SH_C35, SH_C44, SH_C55, SH_CD, SH_KG, SH_L, SH_T, SH_WETTED, SH_X_AFT,
+from .layout import (S_PHI, S_THETA, S_Z, S_NU, SH_C33, SH_C35, SH_C44, SH_C55, SH_CD, SH_KG, SH_L, SH_T, SH_WETTED, SH_X_AFT,
                      SH_X_FWD)
 
 #: ITTC-1957 Reynolds floor (same value as collsim.hydro.resistance.RE_FLOOR)
@@ -35,8 +35,8 @@ def restoring_wrench(row, y, o, R, out):
     −(C33 ζ − C35 θ) is rotated into the body frame, the roll and pitch moments −C44 φ and
     −(−C35 ζ + C55 θ) are applied about the body axes (linear theory).
     """
-    zeta = y[o + 2] - (row[SH_KG] - row[SH_T])
-    phi, theta = y[o + 3], y[o + 4]
+    zeta = y[o + S_Z] - (row[SH_KG] - row[SH_T])
+    phi, theta = y[o + S_PHI], y[o + S_THETA]
     fz = -(row[SH_C33] * zeta - row[SH_C35] * theta)
     out[0] = R[2, 0] * fz
     out[1] = R[2, 1] * fz

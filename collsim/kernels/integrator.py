@@ -1,4 +1,4 @@
-"""Explicit Runge–Kutta 5(4) of Dormand & Prince at a fixed step (PHYSICS.md §7).
+"""Explicit Runge–Kutta 5(4) of Dormand & Prince at a fixed step (docs/model.md §7).
 
 J. R. Dormand, P. J. Prince, "A family of embedded Runge-Kutta formulae", J. Comp. Appl. Math. 6
 (1980) 19–26 — the tableau of scipy's ``RK45`` (``scipy/integrate/_ivp/rk.py``), 7 stages, FSAL.

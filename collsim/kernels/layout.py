@@ -3,8 +3,8 @@
 Packed inputs of a batch (built by ``collsim.pack``, read by ``simulate_batch``)::
 
     ship_table  float64[n_ships, N_SHIP]   one row per *distinct* ship (dimensions, mass matrix,
-                                           its inverse, hydrostatics, drag, bow); later issues
-                                           append radiation / sloshing / girder slots
+                                           its inverse, hydrostatics, drag, bow, and where its
+                                           oscillators, memory tables and blocks and girder are)
     case_table  float64[n_cases, N_CASE]   one row per case (collision, side, environment, solver)
     ship_a      int64[n_cases]             row of ship_table for the striking ship A
     ship_b      int64[n_cases]             row of ship_table for the struck ship B
@@ -22,8 +22,12 @@ Outputs::
 
 State vector of one case (integrated by DP5)::
 
-    [ A: x y z φ θ ψ u v w p q r | B: same | W_* | p ṗ | ξ ξ̇ per oscillator (A's, then B's) ]
-      0 .. 11                      12 .. 23   24 ..     N_STATE ..
+    [ A: x y z φ θ ψ u v w p q r | B: same | W_* | p ṗ | ξ ξ̇ per oscillator (A's, then B's) | memory ]
+      ST_A + S_*                   ST_B + S_*  24 ..     N_STATE ..                               states
+
+Per-case work arrays of the kernel (``collsim.kernels.case``): the contact scratch (CS_*, written by
+each contact evaluation), the rotation scratch (R_*), the right-hand side's scratch (WK_*) and the run
+tracker (TR_*).
 
 Every index below is a module constant (Numba freezes module globals at compile time).
 """
@@ -80,7 +84,7 @@ SH_SS_STATES = _s.take()    # number of states of those blocks
 N_SHIP = _s.n
 #: DOF pairs (0-based) of the retardation tables, in table order; couplings are symmetric
 MEM_PAIRS = ((1, 1), (2, 2), (3, 3), (4, 4), (5, 5), (1, 3), (1, 5), (3, 5), (2, 4))
-N_MEM_PAIRS = 9
+N_MEM_PAIRS = len(MEM_PAIRS)
 
 # ---------------------------------------------------------------- sloshing oscillator table
 # one row per oscillating mass (Graham & Rodriguez): tank × direction × mode, grouped by ship
@@ -134,21 +138,22 @@ SS_C = _s.take(2)
 N_SS = _s.n
 
 # ---------------------------------------------------------------- state vector
-N_SHIP_STATE = 12
-ST_A = 0                    # offset of ship A's 12 states
-ST_B = 12                   # offset of ship B's 12 states
-# within a ship's block
-S_X, S_Y, S_Z, S_PHI, S_THETA, S_PSI = 0, 1, 2, 3, 4, 5
-S_NU = 6                    # u v w p q r at 6..11
+# within a ship's block: position of the COG (inertial), Euler angles, body-frame velocities ν
 _s = _Slots()
-_s.n = 24
+S_X, S_Y, S_Z, S_PHI, S_THETA, S_PSI = (_s.take() for _ in range(6))
+S_NU = _s.n                 # ν = (u, v, w, p, q, r)
+S_U, S_V, S_W, S_P, S_Q, S_R = (_s.take() for _ in range(6))
+N_SHIP_STATE = _s.n
+_s = _Slots()
+ST_A = _s.take(N_SHIP_STATE)  # offset of ship A's states
+ST_B = _s.take(N_SHIP_STATE)  # offset of ship B's states
 W_CONTACT = _s.take()       # energy absorbed by the contact (normal + friction) [J]
 W_FRICTION = _s.take()      # of which friction [J]
 W_DRAG_A = _s.take()        # work of drag and surge friction on A [J]
 W_DRAG_B = _s.take()
 W_REST_A = _s.take()        # work against hydrostatic restoring (stored energy) [J]
 W_REST_B = _s.take()
-W_RAD_A = _s.take()         # radiation damping work (issue 3) [J]
+W_RAD_A = _s.take()         # radiation damping work of the memory force [J]
 W_RAD_B = _s.take()
 W_SLOSH = _s.take()         # work of the sloshing dampers [J]
 W_BEND = _s.take()          # work of the hull-girder modal damping [J]
@@ -156,7 +161,7 @@ W_CRUSH = _s.take()         # work of the normal tractions on the crushing parts
 BEAM_P = _s.take()          # modal coordinate p of B's first bending mode [m]
 BEAM_PD = _s.take()         # ṗ [m/s]
 N_STATE = _s.n              # fixed part; then 2 states (ξ, ξ̇) per sloshing oscillator, A's first
-N_ERR_STATE = 24            # states entering the DP5 error norm (the ships' motions)
+N_ERR_STATE = 2 * N_SHIP_STATE  # states entering the DP5 error norm (the ships' motions)
 
 # ---------------------------------------------------------------- held forces (per step)
 _s = _Slots()
@@ -195,6 +200,97 @@ CD_VN = _s.take()           # normal approach speed of the deepest bulb point [m
 CD_QX = _s.take(3)          # deepest bulb point, A body frame [m]
 CD_VISITED = _s.take()      # columns visited (bounding box of the immersed cap)
 N_DIAG = _s.n
+
+# ---------------------------------------------------------------- contact scratch
+# one float array per case, written by contact_eval at each evaluation: the relative pose and
+# velocity field in A's frame (``contact_frame``), the per-evaluation constants of the bulb, and the
+# accumulators of the column loop.  ``friction_vreg`` reads CS_T, CS_NA of the last evaluation.
+_s = _Slots()
+CS_T = _s.take(3)           # A's COG in B's frame [m]
+CS_Q0 = _s.take(3)          # grid origin relative to A's COG, A frame [m]
+CS_E1 = _s.take(3)          # grid vectors e1, e2, the column direction d0 and the side's inward
+CS_E2 = _s.take(3)          #  normal N, in A's frame
+CS_DA = _s.take(3)
+CS_NA = _s.take(3)
+CS_RABT = _s.take(3)        # R_BAᵀ t: A's COG in B's frame, expressed in A's axes [m]
+CS_VB = _s.take(3)          # B's velocity and angular velocity in A's axes
+CS_OB = _s.take(3)
+CS_U0 = _s.take(3)          # relative velocity of B's material at A's COG, A frame [m/s]
+CS_W = _s.take(3)           # relative angular velocity, A frame [rad/s]: v(q) = U0 + W × q
+CS_QM = _s.take(3)          # deepest bulb point along the side normal, A frame [m]
+CS_RHO = _s.take()          # sqrt((n_y a)² + (n_z b)²): depth gain per unit section radius
+CS_NCX = _s.take()          # n_x·c: depth loss per unit radius² [m]
+CS_RM = _s.take()           # normalised radius of the deepest point
+CS_D0 = _s.take()           # depth of the bulb tip below the (deflected) side plane [m]
+CS_DEPTH_O = _s.take()      # depth of the grid origin [m]
+CS_NE1 = _s.take()          # N·e1, N·e2, N·d0: depth per unit u, w and column length
+CS_NE2 = _s.take()
+CS_COSA = _s.take()
+CS_ALPHA = _s.take()        # c·(d_y²/a² + d_z²/b²): quadratic coefficient of the column–face solve
+CS_IA2 = _s.take()          # 1/a², 1/b² of the bulb [1/m²]
+CS_IB2 = _s.take()
+CS_H11 = _s.take()          # Hessian of the bulb's g: diag(0, 2c/a², 2c/b²) [1/m]
+CS_H22 = _s.take()
+CS_F = _s.take(3)           # accumulators (A frame, about A's COG): total contact force and moment,
+CS_M = _s.take(3)
+CS_FF = _s.take(3)          #  their friction part,
+CS_FM = _s.take(3)
+CS_CF = _s.take(3)          #  and the crushing part of the normal tractions
+CS_CM = _s.take(3)
+CS_NSUM = _s.take()         # Σ σ·m·|S| [N]
+CS_ACTIVE = _s.take()       # elements carrying traction
+CS_XMIN = _s.take()         # extents of the crushing elements (B frame, x from midship, z above keel)
+CS_XMAX = _s.take()
+CS_ZMIN = _s.take()
+CS_ZMAX = _s.take()
+CS_DN = _s.take(6)          # scratch of the point mobility (friction_vreg)
+N_CS = _s.n
+
+# ---------------------------------------------------------------- rotation scratch (Rs[k], 3×3 each)
+R_A = 0                     # A body → inertial
+R_B = 1                     # B body → inertial
+R_BA = 2                    # A body → B body, R_Bᵀ R_A
+N_ROT = 3
+
+# ---------------------------------------------------------------- right-hand-side scratch (wk)
+_s = _Slots()
+WK_REST_A = _s.take(6)      # restoring wrench on A, B
+WK_REST_B = _s.take(6)
+WK_TOT_A = _s.take(6)       # total external wrench on A, B at this stage
+WK_TOT_B = _s.take(6)
+WK_SLO_A = _s.take(6)       # wrench of the sloshing masses on A, B
+WK_SLO_B = _s.take(6)
+WK_RAD_A = _s.take(6)       # radiation memory force acting at this stage
+WK_RAD_B = _s.take(6)
+WK_MOM_A = _s.take(6)       # momentum of the sloshing masses moving with their tanks (gyroscopic terms)
+WK_MOM_B = _s.take(6)
+N_WK = _s.n
+
+# ---------------------------------------------------------------- run tracker (one per case)
+# maxima, the damage box and counters kept over the steps of a case (simulate_case's bookkeeping)
+_s = _Slots()
+TR_E0 = _s.take()           # available energy [J]
+TR_STARTED = _s.take()      # 1.0 once the contact has started
+TR_T_FIRST = _s.take()      # first and last step time with contact force [s]
+TR_T_LAST = _s.take()
+TR_N_HIST = _s.take()       # rows of the tip history
+TR_WMAX = _s.take()         # maximum of the cumulative contact work [J]
+TR_MAX_FN = _s.take()       # peak normal and tangential force [N]
+TR_MAX_FT = _s.take()
+TR_MAX_PEN = _s.take()      # maximum penetration [m]
+TR_XMIN = _s.take()         # damage box (B frame, x from midship, z above keel) [m]
+TR_XMAX = _s.take()
+TR_ZMIN = _s.take()
+TR_ZMAX = _s.take()
+TR_SLIDE = _s.take()        # tip path length parallel to the side [m]
+TR_MAX_ERR = _s.take()      # maximum DP5 error norm
+TR_MAX_BAL = _s.take()      # maximum |energy balance residual|
+TR_MAX_WAVE = _s.take()     # maximum sloshing wall elevation / freeboard
+TR_MAX_BEND = _s.take()     # maximum |bending deflection| at the contact [m]
+TR_COLUMNS = _s.take()      # contact columns visited, summed over the steps
+TR_ACTIVE = _s.take()       # loaded elements, summed over the steps
+TR_TS_ROWS = _s.take()      # time-series rows written
+N_TR = _s.n
 
 # ---------------------------------------------------------------- contact grid geometry
 _s = _Slots()

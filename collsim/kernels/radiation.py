@@ -1,4 +1,4 @@
-"""The radiation memory term μ(t) = ∫0^t K(t − τ)·v(τ) dτ (PHYSICS.md §3) for the kernel.
+"""The radiation memory term μ(t) = ∫0^t K(t − τ)·v(τ) dτ (docs/model.md §3) for the kernel.
 
 Two evaluations of the same convolution:
 

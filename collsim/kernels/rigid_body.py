@@ -1,4 +1,4 @@
-"""Rigid-body kinematics and Kirchhoff equations of one ship (PHYSICS.md §1, §2).
+"""Rigid-body kinematics and Kirchhoff equations of one ship (docs/model.md §1, §2).
 
 Body frame at the COG, x forward, y to port, z up; Euler angles φ, θ, ψ in z-y-x order,
 R = Rz(ψ)·Ry(θ)·Rx(φ) maps body to inertial coordinates.  With the constant generalised mass
@@ -11,7 +11,7 @@ which conserves ½νᵀMν exactly in the absence of external forces.
 import math
 
 from ._jit import jit
-from .layout import S_NU, S_PHI, SH_M, SH_MINV
+from .layout import S_NU, S_P, S_PHI, S_PSI, S_Q, S_R, S_THETA, S_U, S_V, S_W, SH_M, SH_MINV
 
 
 @jit
@@ -66,17 +66,17 @@ def ship_rhs(row, y, o, wrench, mom_extra, R, dydt):
     masses moving with their tanks, :func:`collsim.kernels.complementary.slosh_wrench`; zeros
     otherwise).  ``R`` must hold the ship's current rotation matrix (see :func:`ship_rotation`).
     """
-    u, v, w = y[o + 6], y[o + 7], y[o + 8]
-    p, q, r = y[o + 9], y[o + 10], y[o + 11]
-    phi, theta = y[o + 3], y[o + 4]
+    u, v, w = y[o + S_U], y[o + S_V], y[o + S_W]
+    p, q, r = y[o + S_P], y[o + S_Q], y[o + S_R]
+    phi, theta = y[o + S_PHI], y[o + S_THETA]
     # kinematics: position rates in the inertial frame, Euler-angle rates
     for i in range(3):
         dydt[o + i] = R[i, 0] * u + R[i, 1] * v + R[i, 2] * w
     cf, sf = math.cos(phi), math.sin(phi)
     ct, tt = math.cos(theta), math.tan(theta)
-    dydt[o + 3] = p + (q * sf + r * cf) * tt
-    dydt[o + 4] = q * cf - r * sf
-    dydt[o + 5] = (q * sf + r * cf) / ct
+    dydt[o + S_PHI] = p + (q * sf + r * cf) * tt
+    dydt[o + S_THETA] = q * cf - r * sf
+    dydt[o + S_PSI] = (q * sf + r * cf) / ct
     # generalised momentum (P, H) = M ν
     mom0 = mom_extra[0]
     mom1 = mom_extra[1]

@@ -1,6 +1,6 @@
 """The whole scenario: environment, two ships, collision, solver settings; TOML loader.
 
-``load_scenario(path)`` reads a scenario file (FORMATS.md), validates every key and returns a
+``load_scenario(path)`` reads a scenario file (docs/formats.md), validates every key and returns a
 frozen :class:`Scenario`.  Errors name the key path, the rule, the value and what is allowed.
 """
 from __future__ import annotations
@@ -38,7 +38,7 @@ class Environment:
 
 @MODEL
 class Collision:
-    """Initial conditions (PHYSICS.md §1): speed of A, angle β, eccentricity on B, speed of B."""
+    """Initial conditions (docs/model.md §1): speed of A, angle β, eccentricity on B, speed of B."""
 
     key: str = keyfield("collision")
     speed: float = fld(kind=float, unit="m/s", rule=positive(), doc="striking ship's initial speed")
@@ -143,7 +143,7 @@ class Scenario:
         """2π·sqrt(m*/k_β) with the rigid-body masses (a lower bound of the contact period) [s].
 
         k_β = k / sin²β is the normal stiffness of the paraboloid pressed obliquely into the side
-        (dA_cut/dδ of the tilted cut, PHYSICS.md §4 oracle 2)."""
+        (dA_cut/dδ of the tilted cut, docs/model.md §4 oracle 2)."""
         ma, mb = self.striking.mass, self.struck.mass
         k_beta = self.contact_stiffness / math.sin(math.radians(self.collision.angle)) ** 2
         return 2 * math.pi * math.sqrt(ma * mb / (ma + mb) / k_beta)
@@ -311,7 +311,7 @@ def read_toml(path: str | Path) -> dict:
 
 
 def load_scenario(path: str | Path, overrides: dict[str, Any] | None = None) -> Scenario:
-    """Read and validate a scenario file (FORMATS.md); ``overrides`` set dotted keys first."""
+    """Read and validate a scenario file (docs/formats.md); ``overrides`` set dotted keys first."""
     data = read_toml(path)
     if overrides:
         data = apply_overrides(data, overrides)

@@ -1,6 +1,6 @@
 """Ships and their parts: bow, side, tanks, hull girder (SI units, frozen, validated).
 
-Body frame of a ship (PHYSICS.md §1): origin at the centre of gravity, x forward, y to port,
+Body frame of a ship (docs/model.md §1): origin at the centre of gravity, x forward, y to port,
 z up.  Positions in the scenario file are given as a user measures them (x forward of the COG,
 z above the keel) and converted here by the helper properties.
 """
@@ -13,13 +13,13 @@ from ..errors import ScenarioError
 from ._fields import MODEL, check, closed, fld, keyfield, nonneg, one_of, positive, Rule
 
 #: Default constant-radiation coefficients (surge, sway, heave as fractions of mass; roll, pitch,
-#: yaw as fractions of the inertia), the usual values of the decoupled literature (REFERENCE.md).
+#: yaw as fractions of the inertia), the usual values of the decoupled literature (docs/references.md).
 DEFAULT_ADDED_MASS = (0.05, 0.85, 1.0, 0.2, 1.0, 0.21)
 
 
 @MODEL
 class Bow:
-    """Rigid bulb of the striking ship: an elliptical paraboloid (PHYSICS.md §4).
+    """Rigid bulb of the striking ship: an elliptical paraboloid (docs/model.md §4).
 
     x = x_tip − c·[(y/a)² + ((z − z_tip)/b)²], usable to the axial depth ``length`` behind the tip.
     ``tip`` = (x forward of the COG, z above the keel) [m].
@@ -67,7 +67,7 @@ class Side:
 
 @MODEL
 class Tank:
-    """Rectangular tank, partially filled with water (used by the sloshing model, issue 4)."""
+    """Rectangular tank, partially filled with water (used by the sloshing model)."""
 
     key: str = keyfield("tanks.0")
     center: tuple = fld(kind=tuple, length=3, unit="m", doc="x forward of COG, y to port, z above keel")
@@ -86,7 +86,7 @@ class Tank:
 
 @MODEL
 class HullGirder:
-    """First horizontal bending mode of the struck ship's hull girder (issue 4)."""
+    """First horizontal bending mode of the struck ship's hull girder."""
 
     key: str = keyfield("struck.hull_girder")
     flexural_rigidity: float = fld(kind=float, unit="N m2", rule=positive())

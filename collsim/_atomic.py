@@ -1,0 +1,50 @@
+"""The one atomic file write: every output file (Parquet parts and tables, the sweep manifest, figures,
+cached hull coefficients) goes through :func:`write_atomic`.
+
+The content is written to a temporary name in the target folder and moved into place with
+``os.replace`` (atomic on POSIX): a reader never sees a half-written file, an interrupted write leaves
+no partial file under the final name and no temporary file behind, and the file gets the mode the
+user's umask gives (``mkstemp`` alone would leave it readable by its owner only).
+"""
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from pathlib import Path
+from typing import Callable
+
+
+class FolderError(OSError):
+    """The target folder cannot be created or written to."""
+
+
+_UMASK: list[int] = []
+
+
+def _umask() -> int:
+    if not _UMASK:                      # read once, when first needed (os.umask can only be read by setting it)
+        mask = os.umask(0o022)
+        os.umask(mask)
+        _UMASK.append(mask)
+    return _UMASK[0]
+
+
+def write_atomic(path: str | Path, write: Callable[[str], None], suffix: str = ".tmp") -> Path:
+    """Create ``path`` by calling ``write(temporary_path)``, then move the result into place."""
+    path = Path(path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix, dir=path.parent)
+    except OSError as exc:
+        raise FolderError(exc.errno, exc.strerror or str(exc), str(path.parent)) from None
+    os.close(fd)
+    try:
+        write(tmp)
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+    return path
