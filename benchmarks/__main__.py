@@ -74,9 +74,9 @@ def kernel_time(scns, threads, repeats):
     old = numba.get_num_threads()
     numba.set_num_threads(threads)
     try:
-        run_chunk(p.ship_table, p.ship_a[:1], p.ship_b[:1], p.case_table[:1], p.osc_table, p.mem_table, p.ss_table)
-        t = median_time(lambda: run_chunk(p.ship_table, p.ship_a, p.ship_b, p.case_table, p.osc_table, p.mem_table,
-                                          p.ss_table), repeats)
+        run_chunk(*p.kernel_args(0, 1))
+        args = p.kernel_args()
+        t = median_time(lambda: run_chunk(*args), repeats)
     finally:
         numba.set_num_threads(old)
     return t
@@ -177,8 +177,7 @@ def main(argv=None) -> int:
 
     # --- the kernel against the machine's own limit
     p = pack_batch(batch)
-    out, status, path = run_chunk(p.ship_table, p.ship_a, p.ship_b, p.case_table, p.osc_table, p.mem_table,
-                                  p.ss_table)
+    out, status, path = run_chunk(*p.kernel_args())
     flops = (FLOP_COLUMN * out[:, L.OUT_COLUMNS].sum() + FLOP_ELEMENT * out[:, L.OUT_ACTIVE].sum()
              + 7 * FLOP_RHS * out[:, L.OUT_N_STEPS].sum()) / n
     rate = flop_rate()

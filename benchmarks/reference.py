@@ -10,8 +10,9 @@ with constant or no added mass.  How it is kept honest:
 
 - every per-element operation is a NumPy array operation over the elements of the contact's bounding
   box (no Python loop over elements), the 6×6 algebra uses NumPy's matrix products;
-- inputs come from collsim's validated scenario and packing (mass matrices, hydrostatics), which is
-  precomputation a user would do once anyway; nothing of the kernel is called in the time loop;
+- inputs come from collsim's validated scenario and packing (mass matrices, hydrostatics) and its
+  set-up (initial placement, the grid's extents), which is precomputation a user would do once
+  anyway; nothing of the kernel is called in the time loop;
 - scipy's RK45 is used with ``first_step = max_step = dt`` and tolerances that never reject a step,
   and its first-same-as-last derivative is refreshed after the held forces change (otherwise the
   first stage would use the previous step's forces).
@@ -24,6 +25,7 @@ import numpy as np
 from scipy.integrate import RK45
 
 from collsim.kernels import layout as L
+from collsim.kernels.case import grid_geometry, initial_state
 from collsim.pack import n_steps, pack_batch
 
 
@@ -54,43 +56,24 @@ class ReferenceCase:
 
     # ------------------------------------------------------------------ set-up
     def _setup(self):
+        """The initial state and the crush-history grid from the kernel's own set-up functions (one
+        source for the first-contact placement and the grid's extents); the time loop is this file's."""
         sa, sb, cp = self.sa, self.sb, self.cp
-        beta = cp[L.CP_ANGLE]
-        a, c, blen = sa[L.SH_BOW_A], sa[L.SH_BOW_C], sa[L.SH_BOW_LEN]
-        rrim = math.sqrt(blen / c)
-        rm = min(a * abs(math.cos(beta)) / (2 * c * math.sin(beta)), rrim)
-        qx = sa[L.SH_TIP_X] - c * rm * rm
-        qy = -a * rm if math.cos(beta) > 0 else a * rm
-        z_eq_b = sb[L.SH_KG] - sb[L.SH_T]
-        xc, yc = cp[L.CP_X_CONTACT], 0.5 * sb[L.SH_B]
-        zc = sa[L.SH_TIP_Z] + sa[L.SH_KG] - sa[L.SH_T] - z_eq_b
-        psi = -beta
         y = np.zeros(L.N_STATE)
-        y[L.ST_B + 2] = z_eq_b
-        y[L.ST_B + 6] = cp[L.CP_STRUCK_SPEED]
-        y[L.ST_A] = xc - (math.cos(psi) * qx - math.sin(psi) * qy)
-        y[L.ST_A + 1] = yc - (math.sin(psi) * qx + math.cos(psi) * qy)
-        y[L.ST_A + 2] = zc + z_eq_b - sa[L.SH_TIP_Z]
-        y[L.ST_A + 5] = psi
-        y[L.ST_A + 6] = cp[L.CP_SPEED]
+        initial_state(sa, sb, cp, y)
         self.y0 = y
-        n_el = cp[L.CP_N_ELEMENTS]
-        self.du = 2 * a * rrim / n_el
-        self.dw = 2 * sa[L.SH_BOW_B] * rrim / n_el
-        self.o = np.array([xc, yc, zc])
-        self.d0 = np.array([math.cos(beta), -math.sin(beta), 0.0])
-        self.e1 = np.array([math.sin(beta), math.cos(beta), 0.0])
-        self.e2 = np.array([0.0, 0.0, 1.0])
-        self.N = np.array([0.0, -1.0, 0.0])
-        self.plane = 0.5 * sb[L.SH_B]
-        half_u = 1.2 * a * rrim + cp[L.CP_SLIDE] * max(abs(math.sin(beta)), 0.3) + 0.2 * blen * abs(math.cos(beta))
-        half_w = 1.3 * sa[L.SH_BOW_B] * rrim
-        self.nu = int(math.ceil(2 * half_u / self.du)) + 4
-        self.nw = int(math.ceil(2 * half_w / self.dw)) + 4
-        self.u0 = -0.5 * self.nu * self.du
-        self.w0 = -0.5 * self.nw * self.dw
+        gg = np.zeros(L.N_GRID)
+        self.nu, self.nw = grid_geometry(sa, sb, cp, gg)
+        self.du, self.dw = gg[L.GG_DU], gg[L.GG_DW]
+        self.u0, self.w0 = gg[L.GG_U0], gg[L.GG_W0]
+        self.o = gg[L.GG_O:L.GG_O + 3].copy()
+        self.d0 = gg[L.GG_D0:L.GG_D0 + 3].copy()
+        self.e1 = gg[L.GG_E1:L.GG_E1 + 3].copy()
+        self.e2 = gg[L.GG_E2:L.GG_E2 + 3].copy()
+        self.N = gg[L.GG_N:L.GG_N + 3].copy()
+        self.plane = gg[L.GG_PLANE]
         self.grid = np.full((self.nu, self.nw), -1e300)
-        self.z_keel, self.z_deck = -sb[L.SH_KG], sb[L.SH_D] - sb[L.SH_KG]
+        self.z_keel, self.z_deck = gg[L.GG_Z_KEEL], gg[L.GG_Z_DECK]
 
     # ------------------------------------------------------------------ contact (vectorised)
     def contact(self, y, vreg):

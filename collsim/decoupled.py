@@ -68,12 +68,11 @@ def _planar(ship):
 
 
 def first_contact_point(bow, beta_rad):
-    """The bulb point (A frame x, y) that touches a side at angle β first (see the kernel's twin)."""
-    cb, sb = math.cos(beta_rad), math.sin(beta_rad)
-    rm = min(bow.a * abs(cb) / (2 * bow.c * sb), math.sqrt(bow.length / bow.c))
-    qx = bow.tip[0] - bow.c * rm * rm
-    qy = -bow.a * rm if cb > 0 else bow.a * rm
-    return qx, qy
+    """The bulb point (A frame x, y) that touches a side at angle β first: the coupled kernel's
+    starting point (``collsim.kernels.case.first_contact_xy``)."""
+    from .kernels.case import first_contact_xy
+
+    return first_contact_xy(bow.a, bow.c, bow.length, bow.tip[0], beta_rad)
 
 
 def impact_geometry(scenario):
@@ -147,9 +146,9 @@ def minorsky(scenario) -> float:
 
 def decoupled_damage(scenario, normal_energy: float) -> tuple[float, float]:
     """(penetration depth, damage length) from the normal energy and the paraboloid's force law [m]."""
-    bow, side = scenario.striking.bow, scenario.struck.side
+    bow = scenario.striking.bow
     sb = math.sin(math.radians(scenario.collision.angle))
-    k_beta = math.pi * side.crushing_strength * bow.a * bow.b / (bow.c * sb * sb)
+    k_beta = scenario.oblique_stiffness
     depth = math.sqrt(max(2.0 * normal_energy, 0.0) / k_beta)
     length = 2.0 * bow.a * math.sqrt(depth / (bow.c * sb)) / sb
     return depth, length

@@ -301,6 +301,13 @@ class Packed:
     def n_cases(self) -> int:
         return self.case_table.shape[0]
 
+    def kernel_args(self, start: int = 0, stop: int | None = None) -> tuple:
+        """The batch kernel's array arguments for cases start:stop, in its order: (ship_table, ship_a,
+        ship_b, case_table, osc_table, mem_table, ss_table) — ``run_chunk(*packed.kernel_args())``."""
+        sl = slice(start, stop)
+        return (self.ship_table, self.ship_a[sl], self.ship_b[sl], np.ascontiguousarray(self.case_table[sl]),
+                self.osc_table, self.mem_table, self.ss_table)
+
 
 def pack_batch(scenarios) -> Packed:
     """Pack many scenarios; each distinct ship is precomputed once."""

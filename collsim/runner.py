@@ -43,7 +43,7 @@ from ._atomic import write_atomic
 from .io import energy_table, penetration_table, write_table_atomic
 from .io.schema import cases_table
 from .kernels import layout as L
-from .pack import Packed, pack_batch
+from .pack import pack_batch
 from .design import Plan, Sweep, plan
 
 MANIFEST = "manifest.json"
@@ -256,11 +256,6 @@ def _warn_once(pl: Plan):
                 warnings.warn(f"{msg} (reported once for the sweep)", CollsimWarning, stacklevel=3)
 
 
-def _rows(packed: Packed, chunk):
-    s, e = chunk["start"], chunk["stop"]
-    return packed.ship_a[s:e], packed.ship_b[s:e], packed.case_table[s:e]
-
-
 def _run_local(out_dir, pl, sweep, m, pending, packed, threads, bar):
     import numba
 
@@ -269,9 +264,7 @@ def _run_local(out_dir, pl, sweep, m, pending, packed, threads, bar):
         numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
     try:
         for chunk in pending:
-            a, b, cases = _rows(packed, chunk)
-            out, status, path = run_chunk(packed.ship_table, a, b, cases, packed.osc_table, packed.mem_table,
-                                          packed.ss_table)
+            out, status, path = run_chunk(*packed.kernel_args(chunk["start"], chunk["stop"]))
             _write_chunk(out_dir, pl, sweep, m, chunk, out, status, path)
             bar.add(chunk["stop"] - chunk["start"])
     finally:
@@ -286,9 +279,7 @@ def _run_dask(out_dir, pl, sweep, m, pending, packed, workers, scheduler, bar):
                             "pip install 'collsim[dask]'") from None
     # compile (or load from the on-disk cache) in the parent before fanning out
     first = pending[0]
-    a, b, cases = _rows(packed, first)
-    run_chunk(packed.ship_table, a[:1], b[:1], cases[:1], packed.osc_table, packed.mem_table, packed.ss_table,
-              parallel=False)
+    run_chunk(*packed.kernel_args(first["start"], first["start"] + 1), parallel=False)
     cluster = None
     if scheduler:
         client = Client(scheduler)
@@ -303,7 +294,7 @@ def _run_dask(out_dir, pl, sweep, m, pending, packed, workers, scheduler, bar):
         ss_table = client.scatter(packed.ss_table, broadcast=True)
         futures = {}
         for chunk in pending:
-            a, b, cases = _rows(packed, chunk)
+            _, a, b, cases, _, _, _ = packed.kernel_args(chunk["start"], chunk["stop"])
             fut = client.submit(_dask_chunk, ship_table, a, b, cases, osc_table, mem_table, ss_table, pure=False,
                                 retries=3,
                                 key=f"collsim-{m['sweep_hash']}-{chunk['index']}-{time.time_ns()}")

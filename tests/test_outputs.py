@@ -91,8 +91,7 @@ def test_batch_kernel_equals_single_runs_bit_for_bit():
     out = np.zeros((n, L.N_OUT))
     status = np.zeros(n, dtype=np.int64)
     path = np.zeros((n, L.PATH_N, 2))
-    simulate_batch(packed.ship_table, packed.ship_a, packed.ship_b, packed.case_table, packed.osc_table,
-                   packed.mem_table, packed.ss_table, out, status, path)
+    simulate_batch(*packed.kernel_args(), out, status, path)
     for i, scn in enumerate(scns):
         single = collsim.simulate(scn, timeseries=False)
         assert L.STATUS_NAMES[status[i]] == single.status

@@ -10,8 +10,7 @@ import math
 
 import numpy as np
 
-BETA_L = 4.730040745
-SIGMA = 0.9825022146
+from ..kernels.complementary import BEAM_BETA_L as BETA_L, BEAM_SIGMA as SIGMA  # noqa: E402  (one source)
 
 
 def mode_shape(x, length: float):

@@ -1,22 +1,21 @@
 """Surge friction (ITTC-1957) and sway/yaw cross-flow drag coefficients (Hoerner).
 
-docs/model.md §3.  The kernels evaluate the same formulas (``collsim.kernels.hydro``); these NumPy
-versions serve precomputation, documentation and tests.
+docs/model.md §3.  The ITTC line is the kernel's (``collsim.kernels.hydro``), evaluated here over arrays.
 """
 from __future__ import annotations
 
 import numpy as np
 
-#: Reynolds-number floor of the ITTC-1957 line: the formula is singular at Re = 100 and meaningless
-#: in laminar flow; below 1e5 the coefficient is held at C_F(1e5) = 8.333e-3.  The friction force
-#: still vanishes with u², so the floor only matters for the last millimetres per second.
-RE_FLOOR = 1.0e5
+from ..kernels.hydro import RE_FLOOR, ittc_cf as _ittc_cf_scalar
+
+__all__ = ["RE_FLOOR", "ittc_cf", "hoerner_cd", "HOERNER_TABLE"]
 
 
 def ittc_cf(re):
-    """ITTC-1957 model–ship correlation line C_F = 0.075 / (log10 Re − 2)², Re floored at RE_FLOOR."""
-    re = np.maximum(np.asarray(re, dtype=float), RE_FLOOR)
-    return 0.075 / (np.log10(re) - 2.0) ** 2
+    """ITTC-1957 model–ship correlation line C_F = 0.075 / (log10 Re − 2)², Re floored at RE_FLOOR
+    (the kernel's formula, ``collsim.kernels.hydro.ittc_cf``, over arrays)."""
+    out = np.vectorize(_ittc_cf_scalar, otypes=[float])(np.asarray(re, dtype=float))
+    return out if out.ndim else float(out)
 
 
 #: Hoerner's 2-D cross-flow drag coefficient of ship sections versus B/(2T), as digitised by

@@ -64,20 +64,23 @@ from .rigid_body import kinetic_energy, ship_rhs, ship_rotation, wrench_power
 
 
 @jit
-def first_contact_point(sa, beta):
-    """Point of the bulb (A frame x, y at the tip's height) that touches a side plane at angle β first.
-
-    At β = 90° it is the tip.  At other angles the paraboloid's flank reaches the plane before the tip
-    does: the deepest point along the side's inward normal n = (sin β, −cos β, 0) (A frame) lies at
-    the normalised radius r_m = a|cos β|/(2c sin β) (clamped to the usable rim).
-    """
-    a, c = sa[SH_BOW_A], sa[SH_BOW_C]
-    rrim = math.sqrt(sa[SH_BOW_LEN] / c)
+def first_contact_xy(a, c, length, tip_x, beta):
+    """Point of the paraboloid bulb (A frame x, y at the tip's height) that touches a side plane at
+    angle β first: the deepest point along the side's inward normal n = (sin β, −cos β, 0) (A frame)
+    lies at the normalised radius r_m = a|cos β|/(2c sin β), clamped to the usable rim sqrt(length/c).
+    At β = 90° it is the tip.  The one formula of the kernel, the decoupled models and the reference."""
+    rrim = math.sqrt(length / c)
     cb, sbt = math.cos(beta), math.sin(beta)
     rm = min(a * abs(cb) / (2.0 * c * sbt), rrim)
-    qx = sa[SH_TIP_X] - c * rm * rm
+    qx = tip_x - c * rm * rm
     qy = -a * rm if cb > 0.0 else a * rm
     return qx, qy
+
+
+@jit
+def first_contact_point(sa, beta):
+    """:func:`first_contact_xy` of ship A's packed bulb."""
+    return first_contact_xy(sa[SH_BOW_A], sa[SH_BOW_C], sa[SH_BOW_LEN], sa[SH_TIP_X], beta)
 
 
 @jit

@@ -191,8 +191,14 @@ def beam_energy(row, y):
     return 0.5 * ms * (y[BEAM_PD] ** 2 + om * om * y[BEAM_P] ** 2) + y[W_BEND]
 
 
+#: the first free–free bending mode: βL and σ of φ(x) = cosh βx + cos βx − σ(sinh βx + sin βx)
+BEAM_BETA_L = 4.730040745
+BEAM_SIGMA = 0.9825022146
+
+
 @jit
 def mode_shape(x, length):
-    """First free–free bending mode φ(x), x from the aft end (collsim.hydro.beam's twin)."""
-    bx = 4.730040745 / length * x
-    return math.cosh(bx) + math.cos(bx) - 0.9825022146 * (math.sinh(bx) + math.sin(bx))
+    """First free–free bending mode φ(x), x from the aft end (``collsim.hydro.beam`` uses the same
+    constants for arrays)."""
+    bx = BEAM_BETA_L / length * x
+    return math.cosh(bx) + math.cos(bx) - BEAM_SIGMA * (math.sinh(bx) + math.sin(bx))

@@ -10,7 +10,9 @@ from ._jit import jit
 from .layout import (S_PHI, S_THETA, S_Z, S_NU, SH_C33, SH_C35, SH_C44, SH_C55, SH_CD, SH_KG, SH_L, SH_T, SH_WETTED, SH_X_AFT,
                      SH_X_FWD)
 
-#: ITTC-1957 Reynolds floor (same value as collsim.hydro.resistance.RE_FLOOR)
+#: Reynolds-number floor of the ITTC-1957 line: the formula is singular at Re = 100 and meaningless
+#: in laminar flow; below 1e5 the coefficient is held at C_F(1e5) = 8.333e-3.  The friction force
+#: still vanishes with u², so the floor only matters for the last millimetres per second.
 RE_FLOOR = 1.0e5
 #: Gauss–Legendre rule on [-1, 1] for the cross-flow integrals along the length (exact for
 #: polynomials of degree 15; the integrand (v + x r)|v + x r| is piecewise quadratic)

@@ -145,8 +145,13 @@ class Scenario:
         k_β = k / sin²β is the normal stiffness of the paraboloid pressed obliquely into the side
         (dA_cut/dδ of the tilted cut, docs/model.md §4 oracle 2)."""
         ma, mb = self.striking.mass, self.struck.mass
-        k_beta = self.contact_stiffness / math.sin(math.radians(self.collision.angle)) ** 2
-        return 2 * math.pi * math.sqrt(ma * mb / (ma + mb) / k_beta)
+        return 2 * math.pi * math.sqrt(ma * mb / (ma + mb) / self.oblique_stiffness)
+
+    @property
+    def oblique_stiffness(self) -> float:
+        """k_β = k / sin²β [N/m]: the paraboloid's normal force per normal penetration when pressed
+        into the side at the collision angle (the decoupled models' force law)."""
+        return self.contact_stiffness / math.sin(math.radians(self.collision.angle)) ** 2
 
     @property
     def time_step(self) -> float:
