@@ -134,7 +134,7 @@ def hydro(scenario, plot_dir) -> None:
     env = scn.environment
     for ship in (scn.striking, scn.struck):
         hh = hull_hydro(ship, env.water_density, env.gravity)
-        click.echo(_hydro_table(ship, hh))
+        click.echo(_hydro_table(ship, hh, scn))
         if plot_dir:
             from .plots import write_hydro_plots
 
@@ -157,7 +157,7 @@ class _EchoHandler(logging.Handler):
         click.echo(record.getMessage(), err=True)
 
 
-def _hydro_table(ship, hh) -> str:
+def _hydro_table(ship, hh, scenario) -> str:
     import numpy as np
 
     m = ship.mass
@@ -180,20 +180,16 @@ def _hydro_table(ship, hh) -> str:
     err = hh.ogilvie_errors(t)
     lines.append("  Ogilvie check (max |A_Ogilvie − A| / max |A − A∞|): "
                  + ", ".join(f"{kk} {100 * v:.1f} %" for kk, v in err.items()))
-    from .hydro.statespace import fit_retardation
-    from .hydro.strip import PAIRS
-    from .pack import MEMORY_ORDER
+    from .hydro.memory import MEMORY_ORDER, retardation_fits
 
     def khat(i, j):
         return hh.B[:, i, j] + 1j * hh.omega * (hh.A[:, i, j] - hh.A_inf[i, j])
 
     fits = []
-    for i, j in PAIRS:
-        if np.any(k[:, i, j]):
-            fit = fit_retardation(t, k[:, i, j], order=MEMORY_ORDER)
-            scale = np.sqrt(np.max(np.abs(khat(i, i))) * np.max(np.abs(khat(j, j))))   # as the Ogilvie check
-            e = np.sqrt(np.mean(np.abs(fit.response(hh.omega) - khat(i, j)) ** 2)) / max(scale, 1e-300)
-            fits.append(f"{i + 1}{j + 1} {100 * e:.1f} %")
+    for (i, j), fit in retardation_fits(ship, scenario).items():
+        scale = np.sqrt(np.max(np.abs(khat(i, i))) * np.max(np.abs(khat(j, j))))   # as the Ogilvie check
+        e = np.sqrt(np.mean(np.abs(fit.response(hh.omega) - khat(i, j)) ** 2)) / max(scale, 1e-300)
+        fits.append(f"{i + 1}{j + 1} {100 * e:.1f} %")
     lines.append(f"  state-space fit (order {MEMORY_ORDER}, RMS |K̂_fit(iω) − K̂(iω)| / max |K̂|): " + ", ".join(fits))
     return "\n".join(lines)
 

@@ -97,30 +97,22 @@ class Parameter:
         raise AssertionError(k)
 
 
+def _trapezoid(low, high, f):
+    """The trapezoidal striking-speed model (Lützen 2001) as scipy's trapezoid distribution: density flat
+    from low to m = low + f·(high − low), then linear to 0 at high."""
+    from scipy import stats
+
+    return stats.trapezoid(0.0, f, loc=low, scale=high - low)
+
+
 def trapezoid_pdf(x, low, high, f):
-    """Density of the trapezoidal striking-speed model (Lützen 2001)."""
-    w = high - low
-    h = 2.0 / (w * (1.0 + f))
-    m = low + f * w
-    x = np.asarray(x, dtype=float)
-    out = np.where((x >= low) & (x <= m), h, 0.0)
-    tail = (x > m) & (x <= high)
-    return np.where(tail, h * (high - x) / ((1.0 - f) * w) if f < 1 else 0.0, out)
+    """Density of the trapezoidal striking-speed model."""
+    return _trapezoid(low, high, f).pdf(np.asarray(x, dtype=float))
 
 
 def trapezoid_ppf(u, low, high, f):
-    """Inverse CDF of the trapezoid: flat on [low, m], m = low + f·(high − low), linear to 0 at high."""
-    u = np.asarray(u, dtype=float)
-    w = high - low
-    h = 2.0 / (w * (1.0 + f))
-    fm = h * f * w                                   # F(m) = 2f/(1 + f)
-    lin = (1.0 - f) * w
-    x_flat = low + u / h
-    if lin <= 0:
-        return x_flat
-    r = np.clip(1.0 - 2.0 * (u - fm) / (h * lin), 0.0, None)
-    x_tail = low + f * w + lin * (1.0 - np.sqrt(r))
-    return np.where(u <= fm, x_flat, x_tail)
+    """Inverse CDF of the trapezoidal striking-speed model."""
+    return _trapezoid(low, high, f).ppf(np.asarray(u, dtype=float))
 
 
 def _parse_parameter(key: str, spec: Any, method: str, base: dict) -> Parameter:

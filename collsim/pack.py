@@ -22,6 +22,7 @@ import numpy as np
 from .errors import ScenarioError
 from .hydro import generalised_mass, hoerner_cd, hydrostatics
 from .hydro.added_mass import rigid_body_mass
+from .hydro.memory import retardation_fits, retardation_tables
 from .hydro.strip import hull_hydro
 from .hydro.beam import natural_frequency
 from .hydro.sloshing import sloshing_modes
@@ -159,59 +160,12 @@ def pack_ship(ship: Ship, scenario: Scenario, osc: np.ndarray | None = None) -> 
     return row
 
 
-#: order of the state-space fit of each retardation function (2 complex pole pairs)
-MEMORY_ORDER = 4
-
-
-#: the ship fields the radiation coefficients depend on (tanks, bow, side, girder, gyradii do not)
-HULL_FIELDS = ("length", "breadth", "draught", "kg", "lcg", "mass", "block_coefficient", "midship_coefficient",
-               "sections")
-_MEMORY_MEMO: dict[str, np.ndarray] = {}
-
-
-def hull_key(ship: Ship, scenario: Scenario) -> str:
-    """Canonical text of what a ship's radiation coefficients depend on (its hull and the water)."""
-    return json.dumps([{f: to_mapping(getattr(ship, f)) for f in HULL_FIELDS}, to_mapping(scenario.environment)],
-                      sort_keys=True)
-
-
-def _memoised(kind: str, ship: Ship, scenario: Scenario, build) -> np.ndarray:
-    """``build(ship, scenario)`` once per process for each distinct hull, environment and memory grid:
-    a sweep over tank fillings or bulb shapes fits each hull's retardation functions once."""
-    grid = None if kind == "blocks" else [scenario.time_step, scenario.max_duration]   # fits are continuous-time
-    key = json.dumps([kind, hull_key(ship, scenario), grid])
-    out = _MEMORY_MEMO.get(key)
-    if out is None:
-        if len(_MEMORY_MEMO) >= 256:
-            _MEMORY_MEMO.clear()
-        out = _MEMORY_MEMO[key] = build(ship, scenario)
-    return out
-
-
 def memory_blocks(ship: Ship, scenario: Scenario) -> np.ndarray:
-    """State-space memory blocks (layout SS_*) of the ship's retardation functions, fitted in the
-    time domain (``collsim.hydro.statespace.fit_retardation``); memoised per hull."""
-    return _memoised("blocks", ship, scenario, _memory_blocks)
-
-
-def memory_tables(ship: Ship, scenario: Scenario) -> np.ndarray:
-    """(N_MEM_PAIRS, N) retardation functions K_ij(k·Δt) of the ship, up to the shorter of the
-    coefficients' decay time and the case's duration (radiation = "memory"); memoised per hull."""
-    return _memoised("tables", ship, scenario, _memory_tables)
-
-
-def _memory_blocks(ship: Ship, scenario: Scenario) -> np.ndarray:
-    from .hydro.statespace import fit_retardation
-
-    env = scenario.environment
-    hh = hull_hydro(ship, env.water_density, env.gravity)
-    t = hh.time_grid()
-    k = hh.retardation(t)
+    """State-space memory blocks (layout SS_*) of the ship's retardation functions: each fitted K_ij
+    (``collsim.hydro.memory.retardation_fits``, memoised per hull) as its real 1- and 2-state blocks,
+    a coupling once per input direction (i ← j and j ← i)."""
     rows = []
-    for i, j in L.MEM_PAIRS:
-        if not np.any(k[:, i, j]):
-            continue
-        fit = fit_retardation(t, k[:, i, j], order=MEMORY_ORDER)
+    for (i, j), fit in retardation_fits(ship, scenario).items():
         r = 0
         while r < len(fit.B):
             size = 2 if (r + 1 < len(fit.B) and fit.A[r, r + 1] != 0.0) else 1
@@ -229,16 +183,6 @@ def _memory_blocks(ship: Ship, scenario: Scenario) -> np.ndarray:
                 rows.append(blk)
             r += size
     return np.array(rows).reshape(len(rows), L.N_SS)
-
-
-def _memory_tables(ship: Ship, scenario: Scenario) -> np.ndarray:
-    env = scenario.environment
-    hh = hull_hydro(ship, env.water_density, env.gravity)
-    dt = scenario.time_step
-    t_end = min(hh.time_grid()[-1], scenario.max_duration + dt)
-    t = np.arange(0.0, t_end + 0.5 * dt, dt)
-    k = hh.retardation(t)
-    return np.array([k[:, i, j] for i, j in L.MEM_PAIRS])
 
 
 def check_time_step(ship: Ship, row: np.ndarray, osc: np.ndarray, scenario: Scenario) -> None:
@@ -336,7 +280,7 @@ def pack_batch(scenarios) -> Packed:
             n_osc += len(osc)
             oscs.append(osc)
             if scn.solver.radiation == "memory" and scn.solver.memory_method == "convolution":
-                tab = memory_tables(ship, scn)
+                tab = retardation_tables(ship, scn)
                 row[L.SH_MEM_START] = sum(len(t_) for t_ in mems)
                 row[L.SH_MEM_N] = tab.shape[1]
                 mems.append(tab)

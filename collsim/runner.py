@@ -231,7 +231,7 @@ def _count_hulls(pl: Plan) -> int:
     """Distinct hulls whose radiation coefficients the sweep needs (each about 20 s the first time on
     a machine); announced on the ``collsim.hydro`` logger when there are many (a sweep over draught)."""
     from .hydro.strip import log
-    from .pack import hull_key
+    from .hydro.memory import hull_key
 
     hulls = {hull_key(ship, s) for s in pl.scenarios if s.solver.radiation == "memory"
              for ship in (s.striking, s.struck)}

@@ -34,7 +34,7 @@ def test_box_barge_infinite_frequency_sway_added_mass_against_capytaine(tmp_path
 def _shipped_hulls():
     """Every distinct hull of the shipped scenarios: (label, ship, rho, g)."""
     from helpers import SCENARIO_FILES
-    from collsim.pack import hull_key
+    from collsim.hydro.memory import hull_key
 
     seen = {}
     for path in SCENARIO_FILES:
@@ -76,12 +76,13 @@ def test_coefficients_are_cached_on_disk_by_hull(tmp_path, monkeypatch):
 def test_a_sweep_over_fillings_speeds_and_angles_fits_each_hull_once(monkeypatch):
     """Tank fillings change the ship (its packed rows) but not its hull: the retardation functions
     are transformed and fitted once per hull and process, not once per case."""
+    import collsim.hydro.memory as memory
     import collsim.pack as pack
 
     calls = []
-    real = pack._memory_blocks
-    monkeypatch.setattr(pack, "_memory_blocks", lambda ship, scn: calls.append(ship.key) or real(ship, scn))
-    monkeypatch.setattr(pack, "_MEMORY_MEMO", {})
+    real = memory._fit_hull
+    monkeypatch.setattr(memory, "_fit_hull", lambda ship, scn: calls.append(ship.key) or real(ship, scn))
+    monkeypatch.setattr(memory, "_MEMO", {})
     base = collsim.load_scenario(BASE.parent / "model_scale_wet.toml")
     scns = [base.replace(**{"striking.tanks.0.filling": f, "collision.speed": v, "collision.angle": a})
             for f in (0.3, 0.5, 0.7) for v in (0.4, 0.6) for a in (60.0, 90.0)]

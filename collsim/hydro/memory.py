@@ -1,0 +1,73 @@
+"""The radiation memory of a hull, as the kernel needs it: the retardation functions K_ij and their
+time-domain state-space fits (docs/model.md §3), computed once per distinct hull and water, and kept in
+memory per process — a sweep over tank fillings, bulbs, speeds or angles fits each hull once.
+
+The memo is keyed by a canonical serialisation of what the coefficients depend on (:func:`hull_key`:
+the hull fields and the environment; tanks, bow, side, girder and radii of gyration do not enter),
+not by object identity; ``functools.lru_cache`` would key by the whole ship instead.
+"""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from ..kernels.layout import MEM_PAIRS
+from ..model._fields import to_mapping
+from .statespace import StateSpace, fit_retardation
+from .strip import hull_hydro
+
+#: order of the state-space fit of each retardation function (2 complex pole pairs)
+MEMORY_ORDER = 4
+#: the ship fields the radiation coefficients depend on
+HULL_FIELDS = ("length", "breadth", "draught", "kg", "lcg", "mass", "block_coefficient", "midship_coefficient",
+               "sections")
+_MEMO: dict[str, object] = {}
+_MEMO_SIZE = 256
+
+
+def hull_key(ship, scenario) -> str:
+    """Canonical text of what a ship's radiation coefficients depend on (its hull and the water)."""
+    return json.dumps([{f: to_mapping(getattr(ship, f)) for f in HULL_FIELDS}, to_mapping(scenario.environment)],
+                      sort_keys=True)
+
+
+def _memoised(key: str, build):
+    out = _MEMO.get(key)
+    if out is None:
+        if len(_MEMO) >= _MEMO_SIZE:
+            _MEMO.clear()
+        out = _MEMO[key] = build()
+    return out
+
+
+def _fit_hull(ship, scenario) -> dict[tuple[int, int], StateSpace]:
+    env = scenario.environment
+    hh = hull_hydro(ship, env.water_density, env.gravity)
+    t = hh.time_grid()
+    k = hh.retardation(t)
+    return {(i, j): fit_retardation(t, k[:, i, j], order=MEMORY_ORDER) for i, j in MEM_PAIRS if np.any(k[:, i, j])}
+
+
+def retardation_fits(ship, scenario) -> dict[tuple[int, int], StateSpace]:
+    """State-space fit of every non-zero retardation function K_ij (DOF pairs of ``MEM_PAIRS``, 0-based),
+    fitted in the time domain (matrix pencil, :func:`collsim.hydro.statespace.fit_retardation`);
+    memoised per hull."""
+    return _memoised(json.dumps(["fits", hull_key(ship, scenario)]), lambda: _fit_hull(ship, scenario))
+
+
+def retardation_tables(ship, scenario) -> np.ndarray:
+    """(len(MEM_PAIRS), N) retardation functions K_ij(k·Δt) at the scenario's time step, up to the
+    shorter of the coefficients' decay time and the case's duration (the direct convolution's input);
+    memoised per hull and time grid."""
+    def build():
+        env = scenario.environment
+        hh = hull_hydro(ship, env.water_density, env.gravity)
+        dt = scenario.time_step
+        t_end = min(hh.time_grid()[-1], scenario.max_duration + dt)
+        t = np.arange(0.0, t_end + 0.5 * dt, dt)
+        k = hh.retardation(t)
+        return np.array([k[:, i, j] for i, j in MEM_PAIRS])
+
+    key = json.dumps(["tables", hull_key(ship, scenario), [scenario.time_step, scenario.max_duration]])
+    return _memoised(key, build)
