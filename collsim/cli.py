@@ -42,12 +42,12 @@ def _guard(fn):
 
 
 def _load(path: str, announce: bool = False):
+    from .checks import check_scenario
     from .model import load_scenario
-    from .pack import pack_batch
 
     _hydro_notices(announce)
     scn = load_scenario(path)
-    pack_batch([scn])          # runs the packing-time checks (stability, …) before anything is written
+    check_scenario(scn)        # stability, liquid inertia, modes against the step: before anything is written
     return scn
 
 

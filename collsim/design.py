@@ -35,6 +35,7 @@ import pandas as pd
 from scipy import stats
 from scipy.stats import qmc
 
+from .checks import check_scenario
 from .errors import ScenarioError
 from .model import Scenario, scenario_from_dict
 from .model.scenario import FORMAT_VERSION, Scenario as _Scenario, apply_overrides, read_toml
@@ -357,10 +358,17 @@ def plan(sweep: Sweep, max_examples: int = 3) -> Plan:
     integer = {p.key: p.integer for p in sweep.parameters}
     scenarios, hashes = [], []
     failures: dict[tuple, list] = {}
+    checked: set[tuple] = set()
     for i, row in enumerate(design.itertuples(index=False)):
         over = {k: int(round(v)) if integer[k] else float(v) for k, v in zip(keys, row)}
         try:
             scn = scenario_from_dict(apply_overrides(sweep.base, over))
+            sol = scn.solver
+            ident = (id(scn.striking), id(scn.struck), id(scn.environment), scn.time_step, sol.radiation,
+                     sol.sloshing, sol.hull_bending)
+            if ident not in checked:                # cases share their unchanged sub-objects: check each once
+                check_scenario(scn)
+                checked.add(ident)
         except ScenarioError as exc:
             failures.setdefault((exc.key, exc.rule, exc.allowed), []).append((i, over))
             continue

@@ -19,7 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ScenarioError
+from .checks import (check_bending_step, check_liquid_inertia, check_sloshing_step, check_stability,
+                     girder_mass_per_length)
 from .hydro import generalised_mass, hoerner_cd, hydrostatics
 from .hydro.added_mass import rigid_body_mass
 from .hydro.memory import retardation_fits, retardation_tables
@@ -30,10 +31,6 @@ from .kernels import layout as L
 from .model import Scenario, Ship
 from .model._fields import to_mapping
 
-
-#: largest ω·Δt of a sloshing or bending mode: DP5 is stable to about 3.3 on the imaginary axis, and
-#: the held contact force needs the modes resolved (20 steps per period ≈ 0.31; 1.0 is 6 steps)
-MAX_OMEGA_DT = 1.0
 
 
 def ship_key(ship: Ship, scenario: Scenario) -> str:
@@ -99,14 +96,8 @@ def pack_ship(ship: Ship, scenario: Scenario, osc: np.ndarray | None = None) -> 
     (:func:`oscillator_mass`): they are separate degrees of freedom.
     """
     env = scenario.environment
+    check_stability(ship, env)
     hs = hydrostatics(ship, env)
-    if hs.gm_t <= 0:
-        raise ScenarioError(f"{ship.key}.kg", f"the ship is unstable: GM_T = {hs.gm_t:.4g} m <= 0 "
-                            f"(KB = {hs.kb:.4g} m, estimated from the main dimensions)", ship.kg,
-                            f"a lower KG, or an explicit {ship.key}.gm_t > 0")
-    if hs.gm_l <= 0:
-        raise ScenarioError(f"{ship.key}.kg", f"the ship is unstable in pitch: GM_L = {hs.gm_l:.4g} m <= 0",
-                            ship.kg, f"a lower KG, or an explicit {ship.key}.gm_l > 0")
     row = np.zeros(L.N_SHIP)
     hh = None
     if scenario.solver.radiation == "memory":
@@ -123,11 +114,8 @@ def pack_ship(ship: Ship, scenario: Scenario, osc: np.ndarray | None = None) -> 
     else:
         m = generalised_mass(ship, scenario.solver.radiation)
     if osc is not None and len(osc):
+        check_liquid_inertia(ship, osc)
         m = m - oscillator_mass(osc)
-        if np.linalg.eigvalsh(0.5 * (m + m.T)).min() <= 0.0:
-            raise ScenarioError(f"{ship.key}.gyradius", "the ship's inertia must exceed that of the sloshing "
-                                "liquid about the COG (the oscillating masses sit at their tank centres)",
-                                list(ship.gyradius), "larger radii of gyration, or tanks nearer the COG")
     row[L.SH_M:L.SH_M + 36] = m.ravel()
     row[L.SH_MINV:L.SH_MINV + 36] = np.linalg.inv(m).ravel()
     row[L.SH_C33] = hs.c33
@@ -146,10 +134,7 @@ def pack_ship(ship: Ship, scenario: Scenario, osc: np.ndarray | None = None) -> 
         row[L.SH_TIP_X] = bow.tip[0]
         row[L.SH_TIP_Z] = ship.z_body(bow.tip[1])
     if ship.hull_girder is not None and scenario.solver.hull_bending:
-        if hh is not None:
-            mu = (ship.mass + hh.A_inf[1, 1]) / ship.length
-        else:
-            mu = ship.mass * (1.0 + (ship.added_mass[1] if scenario.solver.radiation != "none" else 0.0)) / ship.length
+        mu = girder_mass_per_length(ship, scenario)
         om = natural_frequency(ship.hull_girder.flexural_rigidity, mu, ship.length)
         row[L.SH_BEAM_ON] = 1.0
         row[L.SH_BEAM_OMEGA] = om
@@ -186,18 +171,10 @@ def memory_blocks(ship: Ship, scenario: Scenario) -> np.ndarray:
 
 
 def check_time_step(ship: Ship, row: np.ndarray, osc: np.ndarray, scenario: Scenario) -> None:
-    """The fixed step must resolve the ship's sloshing and bending modes (ω·Δt <= MAX_OMEGA_DT)."""
-    dt = scenario.time_step
-    if len(osc) and osc[:, L.OS_OMEGA].max() * dt > MAX_OMEGA_DT:
-        w = osc[:, L.OS_OMEGA].max()
-        raise ScenarioError("solver.time_step", f"too coarse for the fastest sloshing mode of {ship.key}.tanks "
-                            f"(ω = {w:.4g} rad/s: ω·Δt must stay below {MAX_OMEGA_DT})", dt,
-                            f"<= {MAX_OMEGA_DT / w:.3g} s, or fewer modes")
-    om = row[L.SH_BEAM_OMEGA]
-    if row[L.SH_BEAM_ON] > 0.5 and om * dt > MAX_OMEGA_DT:
-        raise ScenarioError("solver.time_step", f"too coarse for the hull girder's first bending mode "
-                            f"(ω1 = {om:.4g} rad/s from {ship.key}.hull_girder.flexural_rigidity: ω1·Δt must "
-                            f"stay below {MAX_OMEGA_DT})", dt, f"<= {MAX_OMEGA_DT / om:.3g} s")
+    """The fixed step must resolve the ship's sloshing and bending modes (``collsim.checks``)."""
+    check_sloshing_step(ship, osc, scenario.time_step)
+    if row[L.SH_BEAM_ON] > 0.5:
+        check_bending_step(ship, row[L.SH_BEAM_OMEGA], scenario.time_step)
 
 
 def n_steps(scenario: Scenario) -> int:
