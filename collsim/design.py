@@ -106,11 +106,6 @@ def _trapezoid(low, high, f):
     return stats.trapezoid(0.0, f, loc=low, scale=high - low)
 
 
-def trapezoid_pdf(x, low, high, f):
-    """Density of the trapezoidal striking-speed model."""
-    return _trapezoid(low, high, f).pdf(np.asarray(x, dtype=float))
-
-
 def trapezoid_ppf(u, low, high, f):
     """Inverse CDF of the trapezoidal striking-speed model."""
     return _trapezoid(low, high, f).ppf(np.asarray(u, dtype=float))

@@ -120,3 +120,9 @@ def dp5_history(rhs, hook, args, y0, h, n):
         y[:] = ynew
         out[k + 1] = y
     return out
+
+
+def heave_added_mass_infinite(sec, rho: float) -> float:
+    """The Lewis section's exact infinite-frequency heave added mass, a33(∞) = (ρπ/2)·M²·[(1 + a1)² + 3a3²]
+    per unit length [kg/m] (the double-body problem): the oracle of the 2-D panel method."""
+    return 0.5 * rho * math.pi * sec.M ** 2 * ((1.0 + sec.a1) ** 2 + 3.0 * sec.a3 ** 2)

@@ -9,11 +9,16 @@ from scipy.optimize import brentq
 
 import collsim
 from collsim.hydro.beam import mode_shape, natural_frequency
-from collsim.hydro.sloshing import rigid_fraction, sloshing_modes
+from collsim.hydro.sloshing import sloshing_modes
 from collsim.kernels import layout as L
 from collsim.kernels.complementary import beam_rhs, slosh_rhs
 from collsim.pack import pack_batch
 from helpers import SCENARIOS, dp5_history, no_hook, scenario
+
+
+def rigid_fraction(length, depth, modes):
+    """m_0 / m_F: the share of the liquid that moves rigidly with the ship (1 − Σ m_n / m_F)."""
+    return 1.0 - sum(m.mass for m in sloshing_modes(length, depth, 1.0, modes))
 
 
 def test_sloshing_oracles():

@@ -7,13 +7,35 @@ import numba
 import numpy as np
 import pytest
 
-from collsim.hydro.lewis import heave_added_mass_infinite, is_conformal, lewis_coefficients, lewis_section
+from collsim.hydro.lewis import is_conformal, lewis_coefficients, lewis_section
+from helpers import heave_added_mass_infinite
 from collsim.hydro.retardation import ogilvie_added_mass, ogilvie_error, retardation
-from collsim.kernels.radiation import convolution, ss_output, ss_rhs
+from collsim.kernels.radiation import convolution
 from helpers import dp5_history, no_hook
 
 K0, ALPHA, C = 1e6, 0.3, 0.8
 W0 = math.sqrt(C * C + ALPHA * ALPHA)
+
+
+# one state-space block by hand (the kernel integrates its blocks in ss_memory_rhs)
+@numba.njit
+def ss_rhs(a, b, x, v, dx):
+    """dx = A·x + B·v for a state-space memory term (A: n×n, B: n)."""
+    n = x.shape[0]
+    for i in range(n):
+        acc = b[i] * v
+        for j in range(n):
+            acc += a[i, j] * x[j]
+        dx[i] = acc
+
+
+@numba.njit
+def ss_output(c, x):
+    """μ = C·x."""
+    acc = 0.0
+    for i in range(x.shape[0]):
+        acc += c[i] * x[i]
+    return acc
 
 
 def k_exact(t):
@@ -100,7 +122,7 @@ def test_memory_force_after_a_unit_velocity_step():
 
 
 def test_state_space_fit_recovers_the_analytic_pair_and_fits_sway():
-    from collsim.hydro.statespace import fit_state_space
+    from sanathanan_koerner import fit_state_space
     from collsim.hydro.strip import hull_hydro
 
     om = np.linspace(0.05, 20.0, 200)

@@ -6,7 +6,8 @@ import pytest
 from scipy.integrate import quad
 from scipy.special import exp1
 
-from collsim.hydro.lewis import heave_added_mass_infinite, lewis_section
+from collsim.hydro.lewis import lewis_section
+from helpers import heave_added_mass_infinite
 from collsim.hydro.retardation import ogilvie_error
 from collsim.hydro.section2d import far_field_damping, first_irregular_frequency, panels_from_contour, solve_section
 

@@ -18,7 +18,7 @@ from scipy import stats
 
 import collsim
 from collsim.cli import main
-from collsim.design import load_sweep, plan, sweep_from_dict, trapezoid_pdf, trapezoid_ppf
+from collsim.design import load_sweep, plan, sweep_from_dict, trapezoid_ppf
 from helpers import SCENARIOS, SWEEP_FILES
 
 BASE60 = str(SCENARIOS / "model_scale_oblique_60.toml")
@@ -70,6 +70,17 @@ def test_monte_carlo_samples_follow_their_distributions(spec, dist):
     x = _sample(spec)
     assert stats.kstest(x, dist.cdf).pvalue > 0.01
     assert np.mean(x) == pytest.approx(dist.mean(), rel=0.02)
+
+
+def trapezoid_pdf(x, low, high, f):
+    """The trapezoidal density written out: flat on [low, m], m = low + f·(high − low), linear to 0 at high."""
+    w = high - low
+    h = 2.0 / (w * (1.0 + f))
+    m = low + f * w
+    x = np.asarray(x, dtype=float)
+    out = np.where((x >= low) & (x <= m), h, 0.0)
+    tail = (x > m) & (x <= high)
+    return np.where(tail, h * (high - x) / ((1.0 - f) * w) if f < 1 else 0.0, out)
 
 
 def test_trapezoid_striking_speed_model():

@@ -84,8 +84,3 @@ def lewis_section(breadth: float, draught: float, sigma: float) -> LewisSection:
         a1, a3 = lewis_coefficients(h, sigma)
     m = 0.5 * breadth / (1.0 + a1 + a3)
     return LewisSection(a1=a1, a3=a3, M=m, sigma=sigma, clamped=clamped)
-
-
-def heave_added_mass_infinite(sec: LewisSection, rho: float) -> float:
-    """a33(∞) = (ρπ/2)·M²·[(1 + a1)² + 3a3²] per unit length [kg/m] (the double-body heave problem)."""
-    return 0.5 * rho * math.pi * sec.M ** 2 * ((1.0 + sec.a1) ** 2 + 3.0 * sec.a3 ** 2)

@@ -38,8 +38,3 @@ def sloshing_modes(length: float, depth: float, water_mass: float, modes: int, g
         out.append(SloshMode(n=n, mass=water_mass * 8.0 * th / (j ** 3 * math.pi ** 3 * depth / length),
                              omega=math.sqrt(g * k * th), wall_factor=4.0 * th / (j * math.pi)))
     return out
-
-
-def rigid_fraction(length: float, depth: float, modes: int) -> float:
-    """m_0 / m_F: the share of the liquid that moves rigidly with the ship."""
-    return 1.0 - sum(m.mass for m in sloshing_modes(length, depth, 1.0, modes))

@@ -21,26 +21,6 @@ MEM_J = np.array([p[1] for p in MEM_PAIRS], dtype=np.int64)
 
 
 @jit
-def ss_rhs(a, b, x, v, dx):
-    """dx = A·x + B·v for a state-space memory term (A: n×n, B: n)."""
-    n = x.shape[0]
-    for i in range(n):
-        acc = b[i] * v
-        for j in range(n):
-            acc += a[i, j] * x[j]
-        dx[i] = acc
-
-
-@jit
-def ss_output(c, x):
-    """μ = C·x."""
-    acc = 0.0
-    for i in range(x.shape[0]):
-        acc += c[i] * x[i]
-    return acc
-
-
-@jit
 def convolution(k_tab, v_hist, n, dt):
     """μ at step n from the velocity history v_0 … v_n and K tabulated at k·Δt (trapezoidal rule)."""
     if n == 0:
