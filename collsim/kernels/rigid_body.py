@@ -85,7 +85,7 @@ def ship_rhs(row, y, o, wrench, mom_extra, R, dydt):
     mom4 = mom_extra[4]
     mom5 = mom_extra[5]
     for j in range(6):
-        nj = y[o + 6 + j]
+        nj = y[o + S_NU + j]
         mom0 += row[SH_M + j] * nj
         mom1 += row[SH_M + 6 + j] * nj
         mom2 += row[SH_M + 12 + j] * nj
@@ -101,5 +101,5 @@ def ship_rhs(row, y, o, wrench, mom_extra, R, dydt):
     b5 = wrench[5] - (p * mom4 - q * mom3) - (u * mom1 - v * mom0)
     for i in range(6):
         k = SH_MINV + 6 * i
-        dydt[o + 6 + i] = (row[k] * b0 + row[k + 1] * b1 + row[k + 2] * b2 + row[k + 3] * b3
+        dydt[o + S_NU + i] = (row[k] * b0 + row[k + 1] * b1 + row[k + 2] * b2 + row[k + 3] * b3
                            + row[k + 4] * b4 + row[k + 5] * b5)
