@@ -74,8 +74,9 @@ class ContactHarness:
         return y
 
     def eval(self, y, update=True, vreg=1e-12):
-        contact_eval(y, self.sa, self.sb, self.cp, self.gg, self.grid, update, vreg, self.Rs, self.cs,
-                     self.held, self.diag)
+        self.held[L.HF_VREG] = vreg
+        contact_eval(y, (self.sa, self.sb, self.cp, np.zeros((0, L.N_OSC)), np.zeros((0, L.N_SS))),
+                     (self.gg, self.grid, self.held, self.diag, self.Rs, self.cs, np.zeros(L.N_WK)), update)
         f_b = self.held[L.HF_CONTACT_B:L.HF_CONTACT_B + 3].copy()    # force on B, B frame
         return f_b, self.diag.copy()
 

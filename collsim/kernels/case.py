@@ -218,7 +218,7 @@ def collision_rhs(y, dydt, case, ws):
     sa, sb, cp, osc, ss = case
     gg, grid, held, diag, Rs, cs, wk = ws
     if cp[CP_STAGE_CONTACT] > 0.5:
-        contact_eval(y, sa, sb, cp, gg, grid, False, held[HF_VREG], Rs, cs, held, diag)
+        contact_eval(y, case, ws, False)
     ship_rotation(y, ST_A, Rs[R_A])
     ship_rotation(y, ST_B, Rs[R_B])
     o_osc_a, o_osc_b, o_ss_a, o_ss_b, _ = state_offsets(sa, sb)
@@ -364,7 +364,7 @@ def evaluate_held(n, y, yev, K6, midpoint, case, mem, vh, ws):
         memory_force(mem, sa, vh, 0, n, dt, held[HF_RAD_A:HF_RAD_A + 6])
     if sb[SH_SS_COUNT] < 0.5:
         memory_force(mem, sb, vh, 1, n, dt, held[HF_RAD_B:HF_RAD_B + 6])
-    contact_eval(yev, sa, sb, cp, gg, grid, True, held[HF_VREG], Rs, cs, held, diag)
+    contact_eval(yev, case, ws, True)
     if cp[CP_DRAG] > 0.5:
         drag_wrench(sa, yev, ST_A, cp[CP_RHO], cp[CP_NU], held[HF_DRAG_A:HF_DRAG_A + 6])
         drag_wrench(sb, yev, ST_B, cp[CP_RHO], cp[CP_NU], held[HF_DRAG_B:HF_DRAG_B + 6])

@@ -76,7 +76,7 @@ from .layout import (S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD
                      CS_NCX, CS_H11, CS_H22, CS_IA2, CS_IB2, CS_NE1, CS_NE2, CS_NSUM, CS_OB, CS_Q0, CS_QM, CS_RABT, CS_RHO, CS_RM, CS_T, CS_U0,
                      CS_VB, CS_W, CS_XMAX, CS_XMIN, CS_ZMAX, CS_ZMIN, GG_D0, GG_DU, GG_DW, GG_E1, GG_E2, GG_N,
                      GG_NU, GG_NW, GG_O, GG_PHI_C, GG_PLANE, GG_U0, GG_W0, GG_Z_DECK, GG_Z_KEEL, HF_CONTACT_A,
-                     HF_CONTACT_B, HF_CRUSH_A, HF_CRUSH_B, HF_FRICTION_A, HF_FRICTION_B, R_A, R_B, R_BA,
+                     HF_CONTACT_B, HF_CRUSH_A, HF_CRUSH_B, HF_FRICTION_A, HF_FRICTION_B, HF_VREG, R_A, R_B, R_BA,
                      SH_BEAM_L, SH_BEAM_ON, SH_BEAM_X0, SH_BOW_A, SH_BOW_B, SH_BOW_C, SH_BOW_LEN, SH_KG, SH_LCG,
                      SH_MINV, SH_TIP_X, SH_TIP_Z, ST_A, ST_B)
 from .rigid_body import ship_rotation
@@ -515,13 +515,17 @@ def _put3(cs, o, x, y, z):
 
 
 @jit
-def contact_eval(y, sa, sb, cp, gg, grid, update, vreg, Rs, cs, held, diag):
+def contact_eval(y, case, ws, update):
     """Contact wrenches on both ships at state ``y`` (see the module docstring).
 
-    ``Rs`` is a (N_ROT, 3, 3) and ``cs`` an N_CS scratch array.  Writes the held contact, friction and
-    crushing wrenches into ``held`` and diagnostics into ``diag``; with ``update`` the crush history
-    ``grid`` is advanced to this state.
+    ``case`` = (sa, sb, cp, osc, ss) are the case's packed inputs, ``ws`` = (gg, grid, held, diag, Rs, cs,
+    wk) its work arrays (``collsim.kernels.case``).  Reads the friction regularisation speed from
+    held[HF_VREG]; writes the held contact, friction and crushing wrenches into ``held`` and the
+    diagnostics into ``diag``; with ``update`` the crush history ``grid`` is advanced to this state.
     """
+    sa, sb, cp, _, _ = case
+    gg, grid, held, diag, Rs, cs, _ = ws
+    vreg = held[HF_VREG]
     contact_frame(y, sa, sb, gg, Rs, cs)
     for k in range(CS_F, CS_ACTIVE + 1):
         cs[k] = 0.0
