@@ -133,7 +133,11 @@ _LOADED: dict[Path, HullHydro] = {}
 
 
 def _cache_dir() -> Path:
-    return Path(os.environ.get("COLLSIM_CACHE_DIR") or Path.home() / ".cache" / "collsim") / "hydro"
+    """$COLLSIM_CACHE_DIR, else the platform's user cache folder (platformdirs: ~/.cache/collsim on
+    Linux, or $XDG_CACHE_HOME/collsim), with hull coefficients under hydro/."""
+    from platformdirs import user_cache_path
+
+    return Path(os.environ.get("COLLSIM_CACHE_DIR") or user_cache_path("collsim")) / "hydro"
 
 
 #: a frequency is dropped from a section's table where the pressure-integral damping of a mode
