@@ -9,6 +9,7 @@ user's umask gives (``mkstemp`` alone would leave it readable by its owner only)
 from __future__ import annotations
 
 import contextlib
+import functools
 import os
 import tempfile
 from pathlib import Path
@@ -19,15 +20,12 @@ class FolderError(OSError):
     """The target folder cannot be created or written to."""
 
 
-_UMASK: list[int] = []
-
-
+@functools.cache
 def _umask() -> int:
-    if not _UMASK:                      # read once, when first needed (os.umask can only be read by setting it)
-        mask = os.umask(0o022)
-        os.umask(mask)
-        _UMASK.append(mask)
-    return _UMASK[0]
+    """The process's umask, read once when first needed (os.umask can only be read by setting it)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
 
 
 def write_atomic(path: str | Path, write: Callable[[str], None], suffix: str = ".tmp") -> Path:

@@ -21,8 +21,8 @@ from .kernels import layout as L
 MAX_OMEGA_DT = 1.0
 
 
-def check_stability(ship, env) -> None:
-    """GM_T > 0 and GM_L > 0 (given or estimated)."""
+def check_stability(ship, env):
+    """GM_T > 0 and GM_L > 0 (given or estimated); returns the ship's hydrostatics."""
     hs = hydrostatics(ship, env)
     if hs.gm_t <= 0:
         raise ScenarioError(f"{ship.key}.kg", f"the ship is unstable: GM_T = {hs.gm_t:.4g} m <= 0 "
@@ -31,6 +31,7 @@ def check_stability(ship, env) -> None:
     if hs.gm_l <= 0:
         raise ScenarioError(f"{ship.key}.kg", f"the ship is unstable in pitch: GM_L = {hs.gm_l:.4g} m <= 0",
                             ship.kg, f"a lower KG, or an explicit {ship.key}.gm_l > 0")
+    return hs
 
 
 def check_liquid_inertia(ship, osc: np.ndarray) -> None:

@@ -98,17 +98,12 @@ class Parameter:
         raise AssertionError(k)
 
 
-def _trapezoid(low, high, f):
-    """The trapezoidal striking-speed model (Lützen 2001) as scipy's trapezoid distribution: density flat
-    from low to m = low + f·(high − low), then linear to 0 at high."""
+def trapezoid_ppf(u, low, high, f):
+    """Inverse CDF of the trapezoidal striking-speed model (Lützen 2001), scipy's trapezoid distribution:
+    density flat from low to m = low + f·(high − low), then linear to 0 at high."""
     from scipy import stats
 
-    return stats.trapezoid(0.0, f, loc=low, scale=high - low)
-
-
-def trapezoid_ppf(u, low, high, f):
-    """Inverse CDF of the trapezoidal striking-speed model."""
-    return _trapezoid(low, high, f).ppf(np.asarray(u, dtype=float))
+    return stats.trapezoid(0.0, f, loc=low, scale=high - low).ppf(np.asarray(u, dtype=float))
 
 
 def _parse_parameter(key: str, spec: Any, method: str, base: dict) -> Parameter:

@@ -21,7 +21,7 @@ import numpy as np
 
 from .checks import (check_bending_step, check_liquid_inertia, check_sloshing_step, check_stability,
                      girder_mass_per_length)
-from .hydro import generalised_mass, hoerner_cd, hydrostatics
+from .hydro import generalised_mass, hoerner_cd
 from .hydro.added_mass import rigid_body_mass
 from .hydro.memory import retardation_fits, retardation_tables
 from .hydro.strip import hull_hydro
@@ -96,8 +96,7 @@ def pack_ship(ship: Ship, scenario: Scenario, osc: np.ndarray | None = None) -> 
     (:func:`oscillator_mass`): they are separate degrees of freedom.
     """
     env = scenario.environment
-    check_stability(ship, env)
-    hs = hydrostatics(ship, env)
+    hs = check_stability(ship, env)
     row = np.zeros(L.N_SHIP)
     hh = None
     if scenario.solver.radiation == "memory":

@@ -230,7 +230,7 @@ def collision_rhs(y, dydt, case, ws):
     ss_memory_rhs(ss, sb, y, ST_B, o_ss_b, dydt)
     q_force = gg[GG_PHI_C] * held[HF_CONTACT_B + 1]         # generalised force on the bending mode
     beam_damp = beam_rhs(sb, y, q_force, dydt)
-    work_rates(y, dydt, held, wk, gg[GG_PHI_C], q_force)
+    work_rates(y, dydt, held, wk, gg[GG_PHI_C])
     dydt[W_SLOSH] = damp
     dydt[W_BEND] = beam_damp
 
@@ -244,10 +244,9 @@ def _held_power(held, o_a, o_b, y, phi_c):
 
 
 @jit(inline="always")
-def work_rates(y, dydt, held, wk, phi_c, q_force):
+def work_rates(y, dydt, held, wk, phi_c):
     """Rates of the work accumulators W_*: power = wrench · ν of each force group."""
-    dydt[W_CONTACT] = -(wrench_power(held[HF_CONTACT_A:HF_CONTACT_A + 6], y, ST_A)
-                        + wrench_power(held[HF_CONTACT_B:HF_CONTACT_B + 6], y, ST_B) + q_force * y[BEAM_PD])
+    dydt[W_CONTACT] = _held_power(held, HF_CONTACT_A, HF_CONTACT_B, y, phi_c)
     dydt[W_FRICTION] = _held_power(held, HF_FRICTION_A, HF_FRICTION_B, y, phi_c)
     dydt[W_CRUSH] = _held_power(held, HF_CRUSH_A, HF_CRUSH_B, y, phi_c)
     dydt[W_DRAG_A] = -wrench_power(held[HF_DRAG_A:HF_DRAG_A + 6], y, ST_A)
@@ -350,12 +349,11 @@ def evaluate_held(n, y, yev, K6, midpoint, case, mem, vh, ws):
     sa, sb, cp, osc, ss = case
     gg, grid, held, diag, Rs, cs, wk = ws
     dt = cp[CP_DT]
+    ye = y
     if midpoint:
         for i in range(y.shape[0]):
             yev[i] = y[i] + 0.5 * dt * K6[i]
-    else:
-        for i in range(y.shape[0]):
-            yev[i] = y[i]
+        ye = yev
     held[HF_VREG] = friction_vreg(sa, sb, cp, diag, Rs, cs)
     for i in range(6):
         vh[0, i, n] = y[ST_A + S_NU + i]
@@ -364,10 +362,10 @@ def evaluate_held(n, y, yev, K6, midpoint, case, mem, vh, ws):
         memory_force(mem, sa, vh, 0, n, dt, held[HF_RAD_A:HF_RAD_A + 6])
     if sb[SH_SS_COUNT] < 0.5:
         memory_force(mem, sb, vh, 1, n, dt, held[HF_RAD_B:HF_RAD_B + 6])
-    contact_eval(yev, case, ws, True)
+    contact_eval(ye, case, ws, True)
     if cp[CP_DRAG] > 0.5:
-        drag_wrench(sa, yev, ST_A, cp[CP_RHO], cp[CP_NU], held[HF_DRAG_A:HF_DRAG_A + 6])
-        drag_wrench(sb, yev, ST_B, cp[CP_RHO], cp[CP_NU], held[HF_DRAG_B:HF_DRAG_B + 6])
+        drag_wrench(sa, ye, ST_A, cp[CP_RHO], cp[CP_NU], held[HF_DRAG_A:HF_DRAG_A + 6])
+        drag_wrench(sb, ye, ST_B, cp[CP_RHO], cp[CP_NU], held[HF_DRAG_B:HF_DRAG_B + 6])
 
 
 @jit
