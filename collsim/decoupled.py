@@ -56,11 +56,6 @@ class ZhangResult:
     impulse: tuple           # (I_t, I_n) on A, N s
 
 
-def _rot(psi):
-    c, s = math.cos(psi), math.sin(psi)
-    return np.array([[c, -s], [s, c]])
-
-
 def _planar(ship):
     m = ship.mass
     a = ship.added_mass
@@ -75,59 +70,80 @@ def first_contact_point(bow, beta_rad):
     return first_contact_xy(bow.a, bow.c, bow.length, bow.tip[0], beta_rad)
 
 
-def impact_geometry(scenario):
-    """Mobility W (inertial 2×2), initial relative velocity v0, normal n and tangent t."""
-    a, b, col = scenario.striking, scenario.struck, scenario.collision
-    beta = math.radians(col.angle)
+def _impact_parameters(scenarios) -> np.ndarray:
+    """Per case: A's and B's planar masses (m_x, m_y, I_z), β, A's contact point (A frame), B's
+    contact point from its COG, the speeds and μ — the inputs of the impact, one row a case."""
+    P = np.empty((len(scenarios), 14))
+    for i, scn in enumerate(scenarios):
+        a, b, col = scn.striking, scn.struck, scn.collision
+        beta = math.radians(col.angle)
+        P[i] = (*_planar(a), *_planar(b), beta, *first_contact_point(a.bow, beta),
+                col.eccentricity * b.length - b.lcg, 0.5 * b.breadth,
+                col.speed, col.struck_speed, scn.struck.side.friction_coefficient)
+    return P
+
+
+def _mobility(m_x, m_y, i_z, psi, r):
+    """W_i = R diag(1/m_x, 1/m_y) Rᵀ + r⊥r⊥ᵀ/I_z, stacked over cases (r inertial, shape (n, 2))."""
+    c, s = np.cos(psi), np.sin(psi)
+    R = np.stack([np.stack([c, -s], -1), np.stack([s, c], -1)], -2)
+    D = np.zeros(R.shape)
+    D[:, 0, 0], D[:, 1, 1] = 1.0 / m_x, 1.0 / m_y
+    rp = np.stack([-r[:, 1], r[:, 0]], -1)
+    return R @ D @ R.transpose(0, 2, 1) + rp[:, :, None] * rp[:, None, :] / i_z[:, None, None]
+
+
+def impact_geometry(P):
+    """Stacked mobility W (n, 2, 2, inertial), initial relative velocity v0 (n, 2), the side's
+    normal n and tangent t (B's port side: n outward, towards A) from :func:`_impact_parameters`."""
+    mxa, mya, iza, mxb, myb, izb, beta, qx, qy, rbx, rby, v, vb, _ = P.T
     psi_a = -beta
-    qx, qy = first_contact_point(a.bow, beta)
-    r_a = _rot(psi_a) @ np.array([qx, qy])                 # contact point from A's COG, inertial
-    r_b = np.array([col.eccentricity * b.length - b.lcg, 0.5 * b.breadth])
-    W = np.zeros((2, 2))
-    for (mx, my, iz), R, r in ((_planar(a), _rot(psi_a), r_a), (_planar(b), np.eye(2), r_b)):
-        W += R @ np.diag([1 / mx, 1 / my]) @ R.T
-        rp = np.array([-r[1], r[0]])
-        W += np.outer(rp, rp) / iz
-    v_a = col.speed * np.array([math.cos(psi_a), math.sin(psi_a)])
-    v_b = np.array([col.struck_speed, 0.0])
-    v0 = v_a - v_b                                           # no initial yaw rates
-    n = np.array([0.0, 1.0])                                 # B's port side, outward (towards A)
-    t = np.array([1.0, 0.0])
-    return W, v0, n, t
+    c, s = np.cos(psi_a), np.sin(psi_a)
+    r_a = np.stack([c * qx - s * qy, s * qx + c * qy], -1)   # contact point from A's COG, inertial
+    W = _mobility(mxa, mya, iza, psi_a, r_a) + _mobility(mxb, myb, izb, np.zeros_like(beta),
+                                                         np.stack([rbx, rby], -1))
+    v0 = np.stack([v * c - vb, v * s], -1)                   # no initial yaw rates
+    return W, v0, np.array([0.0, 1.0]), np.array([1.0, 0.0])
+
+
+def _zhang_stacked(P, restitution: float, mu=None) -> dict[str, np.ndarray]:
+    """Zhang's impact for every row of P at once (the module docstring's formulas, one source)."""
+    mu = P[:, 13] if mu is None else np.broadcast_to(np.asarray(mu, float), P[:, 13].shape)
+    W, v0, n, t = impact_geometry(P)
+    vn0 = v0 @ n
+    v1_stick = (-restitution * vn0)[:, None] * n
+    I_stick = np.linalg.solve(W, (v1_stick - v0)[:, :, None])[:, :, 0]
+    it_stick, in_stick = I_stick @ t, I_stick @ n
+    mu0 = np.abs(it_stick) / np.maximum(in_stick, 1e-300)
+    # sliding: the friction impulse acts the way the sticking impulse's tangential part does (against
+    # the initial sliding), at most μ times the normal impulse; none if sticking needs no friction;
+    # beyond μ0 sliding is not possible: the cap makes it sticking
+    sgn = np.where(np.abs(it_stick) > 1e-12 * np.abs(in_stick), np.sign(it_stick), 0.0)
+    d = n + (np.minimum(mu, mu0) * sgn)[:, None] * t
+    i_n = -(1.0 + restitution) * vn0 / np.einsum("i,nij,nj->n", n, W, d)
+    I_slide = i_n[:, None] * d
+
+    def energy(I):
+        vs = 2.0 * v0 + np.einsum("nij,nj->ni", W, I)        # v0 + v1
+        return -0.5 * (I @ n) * (vs @ n), -0.5 * (I @ t) * (vs @ t)
+
+    sticking = mu >= mu0
+    I = np.where(sticking[:, None], I_stick, I_slide)
+    (sn, st), (ln, lt), (en, et) = energy(I_stick), energy(I_slide), energy(I)
+    hit = vn0 < 0.0                                          # not approaching: no impact
+    z = lambda x: np.where(hit, x, 0.0)                      # noqa: E731
+    return {"energy": z(en + et), "normal": z(en), "tangential": z(et), "sticking": sticking | ~hit,
+            "critical_friction": z(mu0), "energy_sticking": z(sn + st), "energy_sliding": z(ln + lt),
+            "impulse_t": z(I @ t), "impulse_n": z(I @ n)}
 
 
 def zhang(scenario, mu: float | None = None, restitution: float = 0.0) -> ZhangResult:
     """Energy absorbed in the impact after Zhang (1999); μ defaults to the scenario's side friction."""
-    mu = scenario.struck.side.friction_coefficient if mu is None else mu
-    W, v0, n, t = impact_geometry(scenario)
-    vn0 = float(n @ v0)
-    if vn0 >= 0.0:                                           # not approaching: no impact
-        return ZhangResult(0.0, 0.0, 0.0, True, 0.0, 0.0, 0.0, (0.0, 0.0))
-
-    def energy(I):
-        v1 = v0 + W @ I
-        e_n = -0.5 * float(n @ I) * float(n @ (v0 + v1))
-        e_t = -0.5 * float(t @ I) * float(t @ (v0 + v1))
-        return e_n + e_t, e_n, e_t
-
-    v1_stick = -restitution * vn0 * n
-    I_stick = np.linalg.solve(W, v1_stick - v0)
-    mu0 = abs(float(t @ I_stick)) / max(float(n @ I_stick), 1e-300)
-    e_stick = energy(I_stick)
-    # sliding: the friction impulse acts the way the sticking impulse's tangential part does (against
-    # the initial sliding), at most μ times the normal impulse; none if sticking needs no friction
-    it_stick = float(t @ I_stick)
-    s = math.copysign(1.0, it_stick) if abs(it_stick) > 1e-12 * abs(float(n @ I_stick)) else 0.0
-    d = n + min(mu, mu0) * s * t          # beyond μ0 sliding is not possible: the cap makes it sticking
-    I_n = -(1.0 + restitution) * vn0 / float(n @ W @ d)
-    I_slide = I_n * d
-    e_slide = energy(I_slide)
-    sticking = mu >= mu0
-    e, en, et = e_stick if sticking else e_slide
-    I = I_stick if sticking else I_slide
-    return ZhangResult(energy=e, normal=en, tangential=et, sticking=sticking, critical_friction=mu0,
-                       energy_sticking=e_stick[0], energy_sliding=e_slide[0],
-                       impulse=(float(t @ I), float(n @ I)))
+    r = {k: v[0] for k, v in _zhang_stacked(_impact_parameters([scenario]), restitution, mu).items()}
+    return ZhangResult(energy=float(r["energy"]), normal=float(r["normal"]), tangential=float(r["tangential"]),
+                       sticking=bool(r["sticking"]), critical_friction=float(r["critical_friction"]),
+                       energy_sticking=float(r["energy_sticking"]), energy_sliding=float(r["energy_sliding"]),
+                       impulse=(float(r["impulse_t"]), float(r["impulse_n"])))
 
 
 def minorsky(scenario) -> float:
@@ -155,41 +171,8 @@ def decoupled_damage(scenario, normal_energy: float) -> tuple[float, float]:
 
 
 def zhang_energy_batch(scenarios, restitution: float = 0.0) -> np.ndarray:
-    """:func:`zhang` energies of many scenarios at once (NumPy over cases, the same formulas):
-    the sweep's per-case decoupled column without a Python loop over the algebra."""
-    n = len(scenarios)
-    P = np.empty((n, 14))
-    for i, scn in enumerate(scenarios):
-        a, b, col = scn.striking, scn.struck, scn.collision
-        beta = math.radians(col.angle)
-        qx, qy = first_contact_point(a.bow, beta)
-        P[i] = (*_planar(a), *_planar(b), beta, qx, qy, col.eccentricity * b.length - b.lcg, 0.5 * b.breadth,
-                col.speed, col.struck_speed, scn.struck.side.friction_coefficient)
-    mxa, mya, iza, mxb, myb, izb, beta, qx, qy, rbx, rby, v, vb, mu = P.T
-    c, s = np.cos(-beta), np.sin(-beta)
-    rax, ray = c * qx - s * qy, s * qx + c * qy
-    # W = R_A diag(1/mx, 1/my) R_Aᵀ + r⊥r⊥ᵀ/I_z (A) + diag(1/mx, 1/my) + r⊥r⊥ᵀ/I_z (B), r⊥ = (−r_y, r_x)
-    wxx = c * c / mxa + s * s / mya + ray * ray / iza + 1 / mxb + rby * rby / izb
-    wyy = s * s / mxa + c * c / mya + rax * rax / iza + 1 / myb + rbx * rbx / izb
-    wxy = c * s * (1 / mxa - 1 / mya) - ray * rax / iza - rby * rbx / izb
-    v0x, v0y = v * c - vb, v * s
-    det = wxx * wyy - wxy * wxy
-    # sticking: I = W⁻¹(v1 − v0), v1 = (0, −e·v0y)
-    dx, dy = -v0x, -restitution * v0y - v0y
-    itx = (wyy * dx - wxy * dy) / det
-    ity = (-wxy * dx + wxx * dy) / det
-    mu0 = np.abs(itx) / np.maximum(ity, 1e-300)
-    sgn = np.where(np.abs(itx) > 1e-12 * np.abs(ity), np.sign(itx), 0.0)
-    mue = np.minimum(mu, mu0)
-    # sliding: I = I_n (μ_e·sgn, 1), I_n = −(1 + e) v0y / (nᵀ W d)
-    ndx = mue * sgn
-    i_n = -(1 + restitution) * v0y / (wxy * ndx + wyy)
-    isx, isy = i_n * ndx, i_n
-    stick = mu >= mu0
-    ix, iy = np.where(stick, itx, isx), np.where(stick, ity, isy)
-    v1x, v1y = v0x + wxx * ix + wxy * iy, v0y + wxy * ix + wyy * iy
-    e = -0.5 * (ix * (v0x + v1x) + iy * (v0y + v1y))
-    return np.where(v0y < 0.0, e, 0.0)
+    """:func:`zhang` energies of many scenarios at once (one stacked solve over the cases)."""
+    return _zhang_stacked(_impact_parameters(scenarios), restitution)["energy"]
 
 
 def decoupled_columns(scenarios) -> dict[str, np.ndarray]:

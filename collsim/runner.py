@@ -1,4 +1,4 @@
-"""Sweep runner: chunking, executors (local, Dask), manifest, resume, progress.
+"""Sweep runner: chunking, executors (local, Dask), manifest, resume, progress (tqdm).
 
 Output folder (docs/outputs.md)::
 
@@ -66,38 +66,14 @@ class SweepReport:
         return head + (f"\nstatus: {counts}" if status else "")
 
 
-class Progress:
-    """cases done, rate, ETA on a terminal (standard error); silent when not a TTY."""
+def _progress(total: int, already: int, enabled: bool | None):
+    """The sweep's progress bar (tqdm) on standard error: cases done, rate, time left; off when
+    standard error is not a terminal unless asked for."""
+    from tqdm import tqdm
 
-    def __init__(self, total: int, enabled: bool | None = None):
-        self.total, self.done, self.t0 = total, 0, time.monotonic()
-        self.enabled = sys.stderr.isatty() if enabled is None else enabled
-        self.base = 0
-
-    def start(self, already: int):
-        self.base = self.done = already
-        self.t0 = time.monotonic()
-        self._draw()
-
-    def add(self, n: int):
-        self.done += n
-        self._draw()
-
-    def _draw(self):
-        if not self.enabled:
-            return
-        dt = max(time.monotonic() - self.t0, 1e-9)
-        rate = (self.done - self.base) / dt
-        eta = (self.total - self.done) / rate if rate > 0 else float("nan")
-        width = 30
-        k = int(width * self.done / max(self.total, 1))
-        sys.stderr.write(f"\r[{'#' * k}{'.' * (width - k)}] {self.done}/{self.total} cases  "
-                         f"{rate:7.1f}/s  ETA {eta:6.1f} s ")
-        sys.stderr.flush()
-
-    def close(self):
-        if self.enabled:
-            sys.stderr.write("\n")
+    on = sys.stderr.isatty() if enabled is None else enabled
+    return tqdm(total=total, initial=already, unit="case", disable=not on, file=sys.stderr,
+                dynamic_ncols=True, smoothing=0.1)
 
 
 def _write_json_atomic(obj, path: Path):
@@ -206,8 +182,7 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, executor: str = "local", wor
     _warn_once(pl)
     m = _open_manifest(out_dir, sweep, pl, cs, resume)
     pending = [c for c in m["chunks"] if not _is_done(out_dir, c)]
-    bar = Progress(len(pl.cases), progress)
-    bar.start(sum(c["stop"] - c["start"] for c in m["chunks"]) - sum(c["stop"] - c["start"] for c in pending))
+    bar = _progress(len(pl.cases), len(pl.cases) - sum(c["stop"] - c["start"] for c in pending), progress)
     try:
         if pending:
             if executor == "local":
@@ -266,7 +241,7 @@ def _run_local(out_dir, pl, sweep, m, pending, packed, threads, bar):
         for chunk in pending:
             out, status, path = run_chunk(*packed.kernel_args(chunk["start"], chunk["stop"]))
             _write_chunk(out_dir, pl, sweep, m, chunk, out, status, path)
-            bar.add(chunk["stop"] - chunk["start"])
+            bar.update(chunk["stop"] - chunk["start"])
     finally:
         numba.set_num_threads(old)
 
@@ -303,7 +278,7 @@ def _run_dask(out_dir, pl, sweep, m, pending, packed, workers, scheduler, bar):
             chunk = futures[fut]
             out, status, path = fut.result()
             _write_chunk(out_dir, pl, sweep, m, chunk, out, status, path)
-            bar.add(chunk["stop"] - chunk["start"])
+            bar.update(chunk["stop"] - chunk["start"])
     finally:
         client.close()
         if cluster is not None:

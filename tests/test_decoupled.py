@@ -171,7 +171,10 @@ def test_run_plot_writes_non_empty_png_figures(tmp_path):
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000
 
 
-def test_vectorised_zhang_equals_the_scalar_impulse_solution():
+def test_zhang_over_many_cases_equals_one_case_at_a_time_to_the_bit():
+    """The sweep's column and `collsim compare` share one stacked solve: the stacking (40 cases in
+    one batch, random angles, eccentricities, μ and struck speeds, both stick and slide) must not
+    change a single bit — the same case gives the same number whatever batch it is in."""
     from collsim.decoupled import zhang_energy_batch
 
     rng = np.random.default_rng(3)
@@ -179,4 +182,6 @@ def test_vectorised_zhang_equals_the_scalar_impulse_solution():
                         "struck.side.friction_coefficient": float(m), "collision.struck_speed": float(u)})
             for a, e, m, u in zip(rng.uniform(10, 170, 40), rng.uniform(-0.35, 0.35, 40), rng.uniform(0, 1.5, 40),
                                   rng.uniform(0, 0.2, 40))]
-    np.testing.assert_allclose(zhang_energy_batch(scns), [zhang(s).energy for s in scns], rtol=1e-10, atol=1e-14)
+    single = [zhang(s) for s in scns]
+    assert {z.sticking for z in single} == {True, False}
+    np.testing.assert_array_equal(zhang_energy_batch(scns), [z.energy for z in single])

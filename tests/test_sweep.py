@@ -147,6 +147,19 @@ def test_chunk_size_and_thread_count_do_not_change_the_results(tmp_path, grid_re
     assert len(list((tmp_path / "a" / "energy").glob("*.parquet"))) == 5
 
 
+def test_progress_bar_counts_every_case_and_resume_starts_from_the_done_ones(tmp_path, grid_reference, capsys):
+    sweep, _ = grid_reference
+    n = len(plan(load_sweep(sweep)).cases)
+    collsim.sweep(sweep, tmp_path / "a", chunk_size=4, progress=True)
+    err = capsys.readouterr().err
+    assert f"{n}/{n}" in err and "case/s" in err and "nan" not in err.lower()
+    collsim.sweep(sweep, tmp_path / "a", chunk_size=4, resume=True, progress=True)
+    err = capsys.readouterr().err.split("\r")
+    assert f"{n}/{n}" in err[-1] and not any(f" 0/{n}" in line for line in err)   # starts from the done cases
+    collsim.sweep(sweep, tmp_path / "b", chunk_size=4, progress=False)
+    assert capsys.readouterr().err == ""
+
+
 def test_existing_folder_needs_resume_and_resume_checks_the_sweep(tmp_path, grid_reference):
     sweep, _ = grid_reference
     collsim.sweep(sweep, tmp_path / "r", progress=False)

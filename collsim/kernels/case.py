@@ -32,7 +32,7 @@ from .complementary import (beam_energy, beam_rhs, max_wave_ratio, mode_shape, s
 from .contact import VIRGIN, contact_eval, crushed_volume, friction_vreg
 from .hydro import drag_wrench, restoring_wrench
 from .integrator import N_STAGES, dp5_error_norm, dp5_solution, dp5_stage_state
-from .layout import (S_PHI, S_PSI, S_R, S_V, S_Y, S_Z, BALANCE_LIMIT, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN,
+from .layout import (N_DOF, S_PHI, S_PSI, S_R, S_V, S_Y, S_Z, BALANCE_LIMIT, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN,
                      CD_FT, CD_FX, CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_TIP_X, CD_TIP_Y, CD_TIP_Z,
                      CD_VISITED, CD_VN, CP_ANGLE, CP_DRAG, CP_DT, CP_MIDPOINT_CONTACT, CP_N_ELEMENTS, CP_N_STEPS,
                      CP_NU, CP_OUTPUT_INTERVAL, CP_RESTORING, CP_RHO, CP_ROLL_LIMIT, CP_SLIDE, CP_SPEED,
@@ -194,14 +194,14 @@ def ship_wrenches(y, case, ws, o_osc_a, o_osc_b, o_ss_a, o_ss_b):
         restoring_wrench(sa, y, ST_A, Rs[R_A], restA)
         restoring_wrench(sb, y, ST_B, Rs[R_B], restB)
     else:
-        for i in range(6):
+        for i in range(N_DOF):
             restA[i] = 0.0
             restB[i] = 0.0
     slosh_wrench(osc, sa, y, ST_A, o_osc_a, wk[WK_SLO_A:WK_SLO_A + 6], wk[WK_MOM_A:WK_MOM_A + 6])
     slosh_wrench(osc, sb, y, ST_B, o_osc_b, wk[WK_SLO_B:WK_SLO_B + 6], wk[WK_MOM_B:WK_MOM_B + 6])
     stage_memory(ss, sa, y, o_ss_a, held[HF_RAD_A:HF_RAD_A + 6], wk[WK_RAD_A:WK_RAD_A + 6])
     stage_memory(ss, sb, y, o_ss_b, held[HF_RAD_B:HF_RAD_B + 6], wk[WK_RAD_B:WK_RAD_B + 6])
-    for i in range(6):
+    for i in range(N_DOF):
         wk[WK_TOT_A + i] = (held[HF_CONTACT_A + i] + held[HF_DRAG_A + i] + wk[WK_REST_A + i] + wk[WK_SLO_A + i]
                             + wk[WK_RAD_A + i])
         wk[WK_TOT_B + i] = (held[HF_CONTACT_B + i] + held[HF_DRAG_B + i] + wk[WK_REST_B + i] + wk[WK_SLO_B + i]
@@ -264,7 +264,7 @@ def stage_memory(ss, row, y, o_x, held, out):
     if row[SH_SS_COUNT] > 0.5:
         ss_memory_force(ss, row, y, o_x, out)
     else:
-        for i in range(6):
+        for i in range(N_DOF):
             out[i] = held[i]
 
 
@@ -355,7 +355,7 @@ def evaluate_held(n, y, yev, K6, midpoint, case, mem, vh, ws):
             yev[i] = y[i] + 0.5 * dt * K6[i]
         ye = yev
     held[HF_VREG] = friction_vreg(sa, sb, cp, diag, Rs, cs)
-    for i in range(6):
+    for i in range(N_DOF):
         vh[0, i, n] = y[ST_A + S_NU + i]
         vh[1, i, n] = y[ST_B + S_NU + i]
     if sa[SH_SS_COUNT] < 0.5:                # direct convolution: held over the step
@@ -418,7 +418,8 @@ def step_status(trk, diag, y, cp, n, n_max):
 def advance(y, stages, case, ws):
     """One step from y (in place); returns its error norm, or NaN if the new state is not finite."""
     K, ytmp, ynew = stages
-    err = collision_step(y, case[2][CP_DT], stages, case, ws)
+    _, _, cp, _, _ = case
+    err = collision_step(y, cp[CP_DT], stages, case, ws)
     for i in range(y.shape[0]):
         if not math.isfinite(ynew[i]):
             return math.nan
@@ -567,17 +568,18 @@ def simulate_case(sa, sb, cp, osc, mem, ss, out, path, ts):
     gg = np.zeros(N_GRID)
     initial_state(sa, sb, cp, y)
     nu, nw = grid_geometry(sa, sb, cp, gg)
-    ws = (gg, np.full((nu, nw), VIRGIN), np.zeros(N_HELD), np.zeros(N_DIAG), np.zeros((N_ROT, 3, 3)),
+    grid = np.full((nu, nw), VIRGIN)
+    ws = (gg, grid, np.zeros(N_HELD), np.zeros(N_DIAG), np.zeros((N_ROT, 3, 3)),
           np.zeros(N_CS), np.zeros(N_WK))
     case = (sa, sb, cp, osc, ss)
     hist = np.empty((n_max + 1, 4))
-    vh = np.zeros((2, 6, n_max + 1))          # velocity history for the radiation memory
+    vh = np.zeros((2, N_DOF, n_max + 1))          # velocity history for the radiation memory
     trk = new_tracker()
     ke_a0, ke_b0, _, _ = energies(y, sa, sb, osc)
     trk[TR_E0] = ke_a0 + ke_b0
     status, t, n_done = integrate(y, np.zeros(n_state), stages, case, mem, vh, ws, trk, hist, ts)
     status = write_energies(out, y, case, trk, status)
-    out[OUT_CRUSHED_VOLUME] = crushed_volume(gg, ws[1])
+    out[OUT_CRUSHED_VOLUME] = crushed_volume(gg, grid)
     write_damage(out, path, trk, hist, cp[CP_DT])
     out[OUT_END_TIME] = t
     out[OUT_N_STEPS] = n_done

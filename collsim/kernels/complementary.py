@@ -31,7 +31,7 @@ the damping work.
 import math
 
 from ._jit import jit
-from .layout import (S_P, S_Q, S_R, S_U, S_V, S_W, BEAM_P, BEAM_PD, OS_DIR, OS_FREEBOARD, OS_GROUP, OS_MASS, OS_OMEGA, OS_WALL, OS_X, OS_Y,
+from .layout import (N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, BEAM_P, BEAM_PD, OS_DIR, OS_FREEBOARD, OS_GROUP, OS_MASS, OS_OMEGA, OS_WALL, OS_X, OS_Y,
                      OS_Z, OS_ZETA, SH_BEAM_MSTAR, SH_BEAM_OMEGA, SH_BEAM_ON, SH_BEAM_ZETA, SH_OSC_COUNT,
                      SH_OSC_START, W_BEND)
 
@@ -67,7 +67,7 @@ def slosh_wrench(osc, row, y, o, o_osc, out, mom):
     share of the frame's centripetal and Coriolis terms); ``mom``: the momentum Σ m (Jᵀν) J the masses
     have when they move with their tanks, which the ship's gyroscopic terms must include.
     """
-    for i in range(6):
+    for i in range(N_DOF):
         out[i] = 0.0
         mom[i] = 0.0
     p, q, r = y[o + S_P], y[o + S_Q], y[o + S_R]
@@ -79,28 +79,28 @@ def slosh_wrench(osc, row, y, o, o_osc, out, mom):
         j0, j1, j2, j3, j4, j5 = _osc_jacobian(s)
         f = m * w * w * xi + 2.0 * s[OS_ZETA] * m * w * xid + m * _centripetal(s, y, o)
         vd = (j0 * y[o + S_U] + j1 * y[o + S_V] + j3 * p + j4 * q + j5 * r) * m
-        out[0] += j0 * f
-        out[1] += j1 * f
-        out[3] += j3 * f
-        out[4] += j4 * f
-        out[5] += j5 * f
-        mom[0] += j0 * vd
-        mom[1] += j1 * vd
-        mom[3] += j3 * vd
-        mom[4] += j4 * vd
-        mom[5] += j5 * vd
+        out[G_X] += j0 * f
+        out[G_Y] += j1 * f
+        out[G_K] += j3 * f
+        out[G_M] += j4 * f
+        out[G_N] += j5 * f
+        mom[G_X] += j0 * vd
+        mom[G_Y] += j1 * vd
+        mom[G_K] += j3 * vd
+        mom[G_M] += j4 * vd
+        mom[G_N] += j5 * vd
         # − m ξ̇ (Ω × e_d) acting at the tank point r
         if s[OS_DIR] < 0.5:
             gx, gy, gz = 0.0, -m * xid * r, m * xid * q
         else:
             gx, gy, gz = m * xid * r, 0.0, -m * xid * p
         rx, ry, rz = s[OS_X], s[OS_Y], s[OS_Z]
-        out[0] += gx
-        out[1] += gy
-        out[2] += gz
-        out[3] += ry * gz - rz * gy
-        out[4] += rz * gx - rx * gz
-        out[5] += rx * gy - ry * gx
+        out[G_X] += gx
+        out[G_Y] += gy
+        out[G_Z] += gz
+        out[G_K] += ry * gz - rz * gy
+        out[G_M] += rz * gx - rx * gz
+        out[G_N] += rx * gy - ry * gx
 
 
 @jit

@@ -69,7 +69,7 @@ import math
 
 from ._jit import jit
 from .complementary import mode_shape
-from .layout import (S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
+from .layout import (N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
                      CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VISITED,
                      CD_VN, CP_DT, CP_MU, CP_SIGMA, CP_SPEED, CP_SPRINGBACK, CS_ACTIVE, CS_ALPHA, CS_CF, CS_CM,
                      CS_COSA, CS_D0, CS_DA, CS_DEPTH_O, CS_DN, CS_E1, CS_E2, CS_F, CS_FF, CS_FM, CS_M, CS_NA,
@@ -629,12 +629,12 @@ def point_mobility(row, rx, ry, rz, dx, dy, dz, dn):
     w3 = ry * dz - rz * dy
     w4 = rz * dx - rx * dz
     w5 = rx * dy - ry * dx
-    for i in range(6):
-        k = SH_MINV + 6 * i
+    for i in range(N_DOF):
+        k = SH_MINV + N_DOF * i
         dn[i] = row[k] * w0 + row[k + 1] * w1 + row[k + 2] * w2 + row[k + 3] * w3 + row[k + 4] * w4 + row[k + 5] * w5
-    vx = dn[0] + dn[4] * rz - dn[5] * ry
-    vy = dn[1] + dn[5] * rx - dn[3] * rz
-    vz = dn[2] + dn[3] * ry - dn[4] * rx
+    vx = dn[G_X] + dn[G_M] * rz - dn[G_N] * ry
+    vy = dn[G_Y] + dn[G_N] * rx - dn[G_K] * rz
+    vz = dn[G_Z] + dn[G_K] * ry - dn[G_M] * rx
     return dx * vx + dy * vy + dz * vz
 
 

@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from ._jit import jit
-from .layout import (S_PHI, S_THETA, S_Z, S_NU, SH_C33, SH_C35, SH_C44, SH_C55, SH_CD, SH_KG, SH_L, SH_T, SH_WETTED, SH_X_AFT,
+from .layout import (G_X, G_Y, G_Z, G_K, G_M, G_N, S_PHI, S_THETA, S_Z, S_NU, SH_C33, SH_C35, SH_C44, SH_C55, SH_CD, SH_KG, SH_L, SH_T, SH_WETTED, SH_X_AFT,
                      SH_X_FWD)
 
 #: Reynolds-number floor of the ITTC-1957 line: the formula is singular at Re = 100 and meaningless
@@ -40,12 +40,12 @@ def restoring_wrench(row, y, o, R, out):
     zeta = y[o + S_Z] - (row[SH_KG] - row[SH_T])
     phi, theta = y[o + S_PHI], y[o + S_THETA]
     fz = -(row[SH_C33] * zeta - row[SH_C35] * theta)
-    out[0] = R[2, 0] * fz
-    out[1] = R[2, 1] * fz
-    out[2] = R[2, 2] * fz
-    out[3] = -row[SH_C44] * phi
-    out[4] = -(-row[SH_C35] * zeta + row[SH_C55] * theta)
-    out[5] = 0.0
+    out[G_X] = R[2, 0] * fz
+    out[G_Y] = R[2, 1] * fz
+    out[G_Z] = R[2, 2] * fz
+    out[G_K] = -row[SH_C44] * phi
+    out[G_M] = -(-row[SH_C35] * zeta + row[SH_C55] * theta)
+    out[G_N] = 0.0
 
 
 @jit
@@ -58,7 +58,7 @@ def drag_wrench(row, y, o, rho, nu, out):
     u, v, r = y[o + S_NU], y[o + S_NU + 1], y[o + S_NU + 5]
     L = row[SH_L]
     re = abs(u) * L / nu
-    out[0] = -0.5 * rho * row[SH_WETTED] * ittc_cf(re) * u * abs(u)
+    out[G_X] = -0.5 * rho * row[SH_WETTED] * ittc_cf(re) * u * abs(u)
     xa, xf = row[SH_X_AFT], row[SH_X_FWD]
     half, mid = 0.5 * (xf - xa), 0.5 * (xf + xa)
     yint = 0.0
@@ -70,8 +70,8 @@ def drag_wrench(row, y, o, rho, nu, out):
         yint += f
         nint += x * f
     c = -0.5 * rho * row[SH_T] * row[SH_CD] * half
-    out[1] = c * yint
-    out[2] = 0.0
-    out[3] = 0.0
-    out[4] = 0.0
-    out[5] = c * nint
+    out[G_Y] = c * yint
+    out[G_Z] = 0.0
+    out[G_K] = 0.0
+    out[G_M] = 0.0
+    out[G_N] = c * nint

@@ -144,6 +144,10 @@ S_X, S_Y, S_Z, S_PHI, S_THETA, S_PSI = (_s.take() for _ in range(6))
 S_NU = _s.n                 # ν = (u, v, w, p, q, r)
 S_U, S_V, S_W, S_P, S_Q, S_R = (_s.take() for _ in range(6))
 N_SHIP_STATE = _s.n
+# components of a 6-vector in ν's order: a generalised force (wrench) X, Y, Z, K, M, N about the COG
+# in the body frame, or a generalised momentum
+G_X, G_Y, G_Z, G_K, G_M, G_N = range(6)
+N_DOF = 6
 _s = _Slots()
 ST_A = _s.take(N_SHIP_STATE)  # offset of ship A's states
 ST_B = _s.take(N_SHIP_STATE)  # offset of ship B's states

@@ -11,7 +11,7 @@ which conserves ½νᵀMν exactly in the absence of external forces.
 import math
 
 from ._jit import jit
-from .layout import S_NU, S_P, S_PHI, S_PSI, S_Q, S_R, S_THETA, S_U, S_V, S_W, SH_M, SH_MINV
+from .layout import N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_NU, S_P, S_PHI, S_PSI, S_Q, S_R, S_THETA, S_U, S_V, S_W, SH_M, SH_MINV
 
 
 @jit
@@ -78,12 +78,12 @@ def ship_rhs(row, y, o, wrench, mom_extra, R, dydt):
     dydt[o + S_THETA] = q * cf - r * sf
     dydt[o + S_PSI] = (q * sf + r * cf) / ct
     # generalised momentum (P, H) = M ν
-    mom0 = mom_extra[0]
-    mom1 = mom_extra[1]
-    mom2 = mom_extra[2]
-    mom3 = mom_extra[3]
-    mom4 = mom_extra[4]
-    mom5 = mom_extra[5]
+    mom0 = mom_extra[G_X]
+    mom1 = mom_extra[G_Y]
+    mom2 = mom_extra[G_Z]
+    mom3 = mom_extra[G_K]
+    mom4 = mom_extra[G_M]
+    mom5 = mom_extra[G_N]
     for j in range(6):
         nj = y[o + S_NU + j]
         mom0 += row[SH_M + j] * nj
@@ -93,13 +93,13 @@ def ship_rhs(row, y, o, wrench, mom_extra, R, dydt):
         mom4 += row[SH_M + 24 + j] * nj
         mom5 += row[SH_M + 30 + j] * nj
     # right-hand side: external wrench minus the Kirchhoff terms Ω×P and Ω×H + V×P
-    b0 = wrench[0] - (q * mom2 - r * mom1)
-    b1 = wrench[1] - (r * mom0 - p * mom2)
-    b2 = wrench[2] - (p * mom1 - q * mom0)
-    b3 = wrench[3] - (q * mom5 - r * mom4) - (v * mom2 - w * mom1)
-    b4 = wrench[4] - (r * mom3 - p * mom5) - (w * mom0 - u * mom2)
-    b5 = wrench[5] - (p * mom4 - q * mom3) - (u * mom1 - v * mom0)
+    b0 = wrench[G_X] - (q * mom2 - r * mom1)
+    b1 = wrench[G_Y] - (r * mom0 - p * mom2)
+    b2 = wrench[G_Z] - (p * mom1 - q * mom0)
+    b3 = wrench[G_K] - (q * mom5 - r * mom4) - (v * mom2 - w * mom1)
+    b4 = wrench[G_M] - (r * mom3 - p * mom5) - (w * mom0 - u * mom2)
+    b5 = wrench[G_N] - (p * mom4 - q * mom3) - (u * mom1 - v * mom0)
     for i in range(6):
-        k = SH_MINV + 6 * i
+        k = SH_MINV + N_DOF * i
         dydt[o + S_NU + i] = (row[k] * b0 + row[k + 1] * b1 + row[k + 2] * b2 + row[k + 3] * b3
                            + row[k + 4] * b4 + row[k + 5] * b5)
