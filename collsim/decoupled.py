@@ -30,11 +30,12 @@ with A's mass along that normal m_A′ = [sin²β/(m_A(1 + a11)) + cos²β/(m_A(
 sway masses combined: the normal makes the angle 90° − β with A's axis) and m_B′ = m_B(1 + a22) —
 the constant added masses of the scenario.
 
-Decoupled damage: the normal energy crushes the side with the paraboloid's force law
+Decoupled damage: the normal energy crushes the side with the bow's own force law.  Paraboloid:
 F = k_β·δ, k_β = πσ_c ab/(c sin²β), so δ = sqrt(2 E_n/k_β); the damage length is the length of the
-bulb's cut through the side at that depth along B's x, 2a·sqrt(δ/(c sin β))/sin β (no sliding:
-the decoupled path is a straight indentation — deeper and shorter than the coupled one, as the
-thesis finds).
+bulb's cut through the side at that depth along B's x, 2a·sqrt(δ/(c sin β))/sin β.  Other shapes:
+F(δ) = σ_c·A_cut(δ) from the cut of the side plane through the front, W(δ) = ∫F dδ = E_n solved for
+δ, the length of that cut along B's x (``collsim.bows``).  No sliding: the decoupled path is a
+straight indentation — deeper and shorter than the coupled one, as the thesis finds.
 """
 from __future__ import annotations
 
@@ -62,9 +63,14 @@ def _planar(ship):
     return m * (1 + a[0]), m * (1 + a[1]), m * ship.gyradius[2] ** 2 * (1 + a[5])
 
 
-def first_contact_point(bow, beta_rad):
-    """The bulb point (A frame x, y) that touches a side at angle β first: the coupled kernel's
-    starting point (``collsim.kernels.case.first_contact_xy``)."""
+def first_contact_point(ship, beta_rad):
+    """The bow point (A frame x, y) that touches a side at angle β first: the coupled kernel's
+    starting point (``collsim.kernels.case.first_contact_xy``, ``collsim.bows.first_contact``)."""
+    bow = ship.bow
+    if bow.shape != "paraboloid":
+        from .bows import first_contact
+
+        return first_contact(ship, math.degrees(beta_rad))[:2]
     from .kernels.case import first_contact_xy
 
     return first_contact_xy(bow.a, bow.c, bow.length, bow.tip[0], beta_rad)
@@ -77,7 +83,7 @@ def _impact_parameters(scenarios) -> np.ndarray:
     for i, scn in enumerate(scenarios):
         a, b, col = scn.striking, scn.struck, scn.collision
         beta = math.radians(col.angle)
-        P[i] = (*_planar(a), *_planar(b), beta, *first_contact_point(a.bow, beta),
+        P[i] = (*_planar(a), *_planar(b), beta, *first_contact_point(a, beta),
                 col.eccentricity * b.length - b.lcg, 0.5 * b.breadth,
                 col.speed, col.struck_speed, scn.struck.side.friction_coefficient)
     return P
@@ -161,8 +167,15 @@ def minorsky(scenario) -> float:
 
 
 def decoupled_damage(scenario, normal_energy: float) -> tuple[float, float]:
-    """(penetration depth, damage length) from the normal energy and the paraboloid's force law [m]."""
+    """(penetration depth, damage length) from the normal energy and the bow's own force law [m]: the
+    paraboloid's closed form, or the cut areas of a table bow's front (``collsim.bows.ForceLaw``)."""
     bow = scenario.striking.bow
+    if bow.shape != "paraboloid":
+        from .bows import force_law
+
+        law = force_law(scenario.striking, scenario.collision.angle)
+        depth = law.depth_for(max(normal_energy, 0.0) / scenario.struck.side.crushing_strength)
+        return depth, law.extent(depth)[0]
     sb = math.sin(math.radians(scenario.collision.angle))
     k_beta = scenario.oblique_stiffness
     depth = math.sqrt(max(2.0 * normal_energy, 0.0) / k_beta)

@@ -9,6 +9,7 @@ once (keyed by a canonical hash of everything its row depends on) and referenced
               ──► ship_a[n], ship_b[n]          (row indices)
               ──► case_table[n, N_CASE]
               ──► osc_table[n_osc, N_OSC]       (sloshing oscillators of the distinct ships)
+              ──► bow_table[n]                  (front tables of the distinct table bows, BT_*)
 """
 from __future__ import annotations
 
@@ -19,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .bows import first_contact, force_law, front_table, table_rows
 from .checks import (check_bending_step, check_liquid_inertia, check_sloshing_step, check_stability,
                      girder_mass_per_length)
 from .hydro import generalised_mass, hoerner_cd
@@ -126,12 +128,17 @@ def pack_ship(ship: Ship, scenario: Scenario, osc: np.ndarray | None = None) -> 
                                                                                               ship.draught)
     row[L.SH_X_AFT] = -0.5 * ship.length - ship.lcg
     row[L.SH_X_FWD] = 0.5 * ship.length - ship.lcg
-    if ship.bow is not None:
+    if ship.bow is not None and ship.bow.shape == "paraboloid":
         bow = ship.bow
+        row[L.SH_BOW_SHAPE] = L.BOW_PARABOLOID
         row[L.SH_BOW_A], row[L.SH_BOW_B], row[L.SH_BOW_C] = bow.a, bow.b, bow.c
         row[L.SH_BOW_LEN] = bow.length
         row[L.SH_TIP_X] = bow.tip[0]
         row[L.SH_TIP_Z] = ship.z_body(bow.tip[1])
+    elif ship.bow is not None:                          # a front table (SH_BOW_TAB set by pack_batch)
+        tab = front_table(ship)
+        row[L.SH_BOW_SHAPE] = L.BOW_TABLE
+        row[L.SH_TIP_X], row[L.SH_TIP_Z] = tab.tip
     if ship.hull_girder is not None and scenario.solver.hull_bending:
         mu = girder_mass_per_length(ship, scenario)
         om = natural_frequency(ship.hull_girder.flexural_rigidity, mu, ship.length)
@@ -204,7 +211,46 @@ def pack_case(scenario: Scenario) -> np.ndarray:
     row[L.CP_N_ELEMENTS] = sol.contact_elements
     row[L.CP_SLIDE] = sol.contact_slide * scenario.struck.length
     row[L.CP_ROLL_LIMIT] = math.radians(sol.roll_limit)
+    if scenario.striking.bow.shape != "paraboloid":
+        pack_table_bow_case(scenario, row)
+    if sol.contact_cell is not None:
+        row[L.CP_GRID_DU], row[L.CP_GRID_DW] = sol.contact_cell
     return row
+
+
+#: crush-grid floor for table bows: cells at least this fraction of the table's width and height
+GRID_FLOOR = 1.0 / 240.0
+#: at most this many crush-grid cells per case (the cells grow to stay within it)
+GRID_MAX_CELLS = 2_000_000
+
+
+def pack_table_bow_case(scenario: Scenario, row: np.ndarray) -> None:
+    """The case slots of a table bow: the first-contact point at the case's angle, and the crush grid
+    sized from the contact patch the case develops — ``contact_elements`` cells across the width and
+    the height of the front's cut at 1.25 × the decoupled penetration (Minorsky's normal energy with
+    the front's own force law, ``collsim.bows.ForceLaw``), at least 1/240 of the table's extents —
+    and extending over the whole table plus the sliding allowance (docs/model.md §4.1)."""
+    from .decoupled import minorsky
+
+    a, col, sol = scenario.striking, scenario.collision, scenario.solver
+    tab = front_table(a)
+    fx, fy, _, glancing = first_contact(a, col.angle)
+    row[L.CP_FC_X], row[L.CP_FC_Y], row[L.CP_GLANCING] = fx, fy, float(glancing)
+    law = force_law(a, col.angle)
+    sigma = scenario.struck.side.crushing_strength
+    delta = law.depth_for(minorsky(scenario) / sigma)
+    width, height = law.extent(min(1.25 * delta, law.described_depth) if delta > 0 else law.described_depth)
+    sb = math.sin(math.radians(col.angle))
+    full_w, full_h = 2.0 * tab.y_max, tab.z_max - tab.z0
+    du = max(width * sb, GRID_FLOOR * full_w) / sol.contact_elements
+    dw = max(height, GRID_FLOOR * full_h) / sol.contact_elements
+    half_u = 1.1 * tab.y_max + row[L.CP_SLIDE] * max(abs(sb), 0.3) + 0.2 * float(tab.F.max()) * abs(
+        math.cos(math.radians(col.angle)))
+    half_w = 0.6 * full_h
+    grow = math.sqrt(max(4.0 * half_u * half_w / (du * dw) / GRID_MAX_CELLS, 1.0))
+    row[L.CP_GRID_DU], row[L.CP_GRID_DW] = du * grow, dw * grow
+    row[L.CP_GRID_HU], row[L.CP_GRID_HW] = half_u, half_w
+    row[L.CP_GRID_ZA] = 0.5 * (tab.z0 + tab.z_max)
 
 
 @dataclass(frozen=True)
@@ -216,6 +262,7 @@ class Packed:
     osc_table: np.ndarray
     mem_table: np.ndarray
     ss_table: np.ndarray
+    bow_table: np.ndarray
 
     @property
     def n_cases(self) -> int:
@@ -223,10 +270,10 @@ class Packed:
 
     def kernel_args(self, start: int = 0, stop: int | None = None) -> tuple:
         """The batch kernel's array arguments for cases start:stop, in its order: (ship_table, ship_a,
-        ship_b, case_table, osc_table, mem_table, ss_table) — ``run_chunk(*packed.kernel_args())``."""
+        ship_b, case_table, osc_table, mem_table, ss_table, bow_table) — ``run_chunk(*packed.kernel_args())``."""
         sl = slice(start, stop)
         return (self.ship_table, self.ship_a[sl], self.ship_b[sl], np.ascontiguousarray(self.case_table[sl]),
-                self.osc_table, self.mem_table, self.ss_table)
+                self.osc_table, self.mem_table, self.ss_table, self.bow_table)
 
 
 def pack_batch(scenarios) -> Packed:
@@ -235,6 +282,7 @@ def pack_batch(scenarios) -> Packed:
     oscs: list[np.ndarray] = []
     mems: list[np.ndarray] = []
     sss: list[np.ndarray] = []
+    bws: list[np.ndarray] = []
     n_osc = 0
     index: dict[str, int] = {}
     ia, ib, cases = [], [], []
@@ -266,6 +314,9 @@ def pack_batch(scenarios) -> Packed:
                 row[L.SH_SS_COUNT] = len(blocks)
                 row[L.SH_SS_STATES] = blocks[:, L.SS_SIZE].sum() if len(blocks) else 0
                 sss.append(blocks)
+            if row[L.SH_BOW_SHAPE] == L.BOW_TABLE:
+                row[L.SH_BOW_TAB] = sum(len(b_) for b_ in bws)
+                bws.append(table_rows(front_table(ship)))
             index[k] = len(rows)
             rows.append(row)
         i = index[k]
@@ -281,7 +332,8 @@ def pack_batch(scenarios) -> Packed:
                   case_table=np.ascontiguousarray(np.array(cases).reshape(len(cases), L.N_CASE)),
                   osc_table=np.ascontiguousarray(np.concatenate(oscs) if oscs else np.zeros((0, L.N_OSC))),
                   mem_table=_stack_tables(mems),
-                  ss_table=np.ascontiguousarray(np.concatenate(sss) if sss else np.zeros((0, L.N_SS))))
+                  ss_table=np.ascontiguousarray(np.concatenate(sss) if sss else np.zeros((0, L.N_SS))),
+                  bow_table=np.ascontiguousarray(np.concatenate(bws) if bws else np.zeros(0)))
 
 
 def _stack_tables(mems: list[np.ndarray]) -> np.ndarray:

@@ -130,7 +130,8 @@ def _is_done(out_dir: Path, chunk: dict) -> bool:
     return chunk["state"] == "done" and all(_part(out_dir, ds, chunk["index"]).exists() for ds in DATASETS)
 
 
-def run_chunk(ship_table, ship_a, ship_b, case_table, osc_table, mem_table, ss_table, parallel: bool = True):
+def run_chunk(ship_table, ship_a, ship_b, case_table, osc_table, mem_table, ss_table, bow_table,
+              parallel: bool = True):
     """Simulate a block of packed cases; returns (out, status, path)."""
     from .kernels.batch import simulate_batch, simulate_batch_serial
 
@@ -139,13 +140,15 @@ def run_chunk(ship_table, ship_a, ship_b, case_table, osc_table, mem_table, ss_t
     status = np.zeros(n, dtype=np.int64)
     path = np.zeros((n, L.PATH_N, 2))
     fn = simulate_batch if parallel else simulate_batch_serial
-    fn(ship_table, ship_a, ship_b, np.ascontiguousarray(case_table), osc_table, mem_table, ss_table, out, status, path)
+    fn(ship_table, ship_a, ship_b, np.ascontiguousarray(case_table), osc_table, mem_table, ss_table, bow_table, out,
+       status, path)
     return out, status, path
 
 
-def _dask_chunk(ship_table, ship_a, ship_b, case_table, osc_table, mem_table, ss_table):
+def _dask_chunk(ship_table, ship_a, ship_b, case_table, osc_table, mem_table, ss_table, bow_table):
     """Dask task: one chunk with the serial kernel (the worker's threads give the parallelism)."""
-    return run_chunk(ship_table, ship_a, ship_b, case_table, osc_table, mem_table, ss_table, parallel=False)
+    return run_chunk(ship_table, ship_a, ship_b, case_table, osc_table, mem_table, ss_table, bow_table,
+                     parallel=False)
 
 
 def _meta(sweep: Sweep, m: dict, chunk: dict) -> dict:
@@ -267,10 +270,12 @@ def _run_dask(out_dir, pl, sweep, m, pending, packed, workers, scheduler, bar):
         osc_table = client.scatter(packed.osc_table, broadcast=True)
         mem_table = client.scatter(packed.mem_table, broadcast=True)
         ss_table = client.scatter(packed.ss_table, broadcast=True)
+        bow_table = client.scatter(packed.bow_table, broadcast=True)
         futures = {}
         for chunk in pending:
-            _, a, b, cases, _, _, _ = packed.kernel_args(chunk["start"], chunk["stop"])
-            fut = client.submit(_dask_chunk, ship_table, a, b, cases, osc_table, mem_table, ss_table, pure=False,
+            _, a, b, cases, _, _, _, _ = packed.kernel_args(chunk["start"], chunk["stop"])
+            fut = client.submit(_dask_chunk, ship_table, a, b, cases, osc_table, mem_table, ss_table, bow_table,
+                                pure=False,
                                 retries=3,
                                 key=f"collsim-{m['sweep_hash']}-{chunk['index']}-{time.time_ns()}")
             futures[fut] = chunk

@@ -30,11 +30,13 @@ def preflight(scenario: Scenario) -> list[str]:
     out = []
     if scenario.collision.angle < 3.2:
         out.append(f"collision.angle = {scenario.collision.angle:g}: degrees are expected; this looks like radians")
-    lim = scenario.striking.bow.glancing_angle
+    from .bows import glancing_angle
+
+    lim = glancing_angle(scenario.striking)
     if not lim < scenario.collision.angle < 180.0 - lim:
-        out.append(f"collision.angle = {scenario.collision.angle:g}: at this angle the bulb's rim meets the side "
-                   f"first (the bow above or behind the bulb would strike); this bulb covers "
-                   f"{lim:.3g}° < β < {180 - lim:.4g}°, and the case ends with status glancing_angle")
+        out.append(f"collision.angle = {scenario.collision.angle:g}: at this angle the bow meets the side first "
+                   f"with a part that is not described (the rim of the bulb, the end of the lines); this bow "
+                   f"covers {lim:.3g}° < β < {180 - lim:.4g}°, and the case ends with status glancing_angle")
     period, dt = scenario.contact_period, scenario.time_step
     if dt > period / 40:
         out.append(f"solver.time_step = {dt:g} s gives only {period / dt:.0f} steps per contact period "
@@ -140,8 +142,8 @@ def simulate(scenario: Scenario, *, timeseries: bool = True, case_id: int = 0) -
     ts = np.zeros((n_rows, L.N_TS))
     sa = packed.ship_table[packed.ship_a[0]]
     sb = packed.ship_table[packed.ship_b[0]]
-    code = simulate_case(sa, sb, packed.case_table[0], packed.osc_table, packed.mem_table, packed.ss_table, out,
-                         path, ts)
+    code = simulate_case(sa, sb, packed.case_table[0], packed.osc_table, packed.mem_table, packed.ss_table,
+                         packed.bow_table, out, path, ts)
     ts = ts[: int(out[L.OUT_TS_ROWS])]
     meta = _meta(scenario)
     status = np.array([code])

@@ -41,11 +41,27 @@ def scenario(**overrides):
     return scenario_from_dict(d)
 
 
+def paraboloid_waterlines(bow: dict, n_waterlines: int = 15, n_offsets: int = 12) -> dict:
+    """The paraboloid bow table ``bow`` (a scenario dict's [striking.bow]) as a ``waterlines`` bow: its
+    lines plan, waterlines equally spaced strictly inside the bulb's height at its usable length,
+    each with offsets from its stem to the usable length, equally spaced in half-breadth."""
+    a, b, c, blen = bow["a"], bow["b"], bow["c"], bow["length"]
+    (xt, zt), rr = bow["tip"], math.sqrt(bow["length"] / bow["c"])
+    wls = []
+    for k in range(n_waterlines):
+        zeta = rr * (-1.0 + (2 * k + 1) / n_waterlines)
+        y_end = a * math.sqrt(blen / c - zeta * zeta)
+        offs = [[xt - c * ((y / a) ** 2 + zeta ** 2), y] for y in np.linspace(0.0, y_end, n_offsets)]
+        wls.append({"z": zt + b * zeta, "offsets": offs})
+    return {"shape": "waterlines", "waterlines": wls}
+
+
 class ContactHarness:
     """Evaluate the contact kernel at prescribed poses of the striking ship (B fixed at its start)."""
 
     def __init__(self, scn):
         p = pack_batch([scn])
+        self.bw = p.bow_table
         self.sa = p.ship_table[p.ship_a[0]].copy()
         self.sb = p.ship_table[p.ship_b[0]].copy()
         self.cp = p.case_table[0].copy()
@@ -75,7 +91,7 @@ class ContactHarness:
 
     def eval(self, y, update=True, vreg=1e-12):
         self.held[L.HF_VREG] = vreg
-        contact_eval(y, (self.sa, self.sb, self.cp, np.zeros((0, L.N_OSC)), np.zeros((0, L.N_SS))),
+        contact_eval(y, (self.sa, self.sb, self.cp, np.zeros((0, L.N_OSC)), np.zeros((0, L.N_SS)), self.bw),
                      (self.gg, self.grid, self.held, self.diag, self.Rs, self.cs, np.zeros(L.N_WK)), update)
         f_b = self.held[L.HF_CONTACT_B:L.HF_CONTACT_B + 3].copy()    # force on B, B frame
         return f_b, self.diag.copy()

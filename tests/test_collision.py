@@ -214,9 +214,11 @@ def test_the_midpoint_contact_is_second_order_and_the_held_force_first():
 def test_crushing_work_equals_crushing_strength_times_crushed_volume(path):
     """The geometric check the energy balance cannot make: the work of the crushing tractions against
     σ_c × the crushed volume recorded by the crush history, at the default step.  The force held at
-    the step's start does 3.8–6.4 % less work than the volume it crushes; the midpoint force closes
-    it to the contact's spatial resolution (second order in the element size: 0.4–1.4 % at the
-    default 48 elements, 0.1–0.35 % at 96, used here)."""
+    the step's start does 1.7–6.4 % less work than the volume it crushes (1.7 % for the full-scale
+    bulb-and-stem case with its 90 steps of contact); the midpoint force closes it to the contact's
+    spatial resolution (second order in the element size: 0.4–1.4 % at the default 48 elements,
+    0.1–0.35 % at 96, used here).  The check must tell the two apart: the held force's deficit beyond
+    three times the midpoint's tolerance."""
     scn = collsim.load_scenario(path).replace(**{"solver.contact_elements": 96})
     for mode, tol in (("midpoint", 0.005), ("step", None)):
         res = collsim.simulate(scn.replace(**{"solver.contact_update": mode}), timeseries=False)
@@ -225,7 +227,7 @@ def test_crushing_work_equals_crushing_strength_times_crushed_volume(path):
         if tol is not None:
             assert abs(ratio) < tol
         else:
-            assert ratio < -0.03          # the check sees the held force's error
+            assert ratio < -3 * 0.005     # the check sees the held force's error
 
 
 def test_a_glancing_angle_gets_its_own_status_and_a_warning():

@@ -152,7 +152,7 @@ def _run_with_oscillators(scn, omega=None):
         osc[:, L.OS_OMEGA] = omega
     out = np.zeros(L.N_OUT)
     code = simulate_case(p.ship_table[p.ship_a[0]], p.ship_table[p.ship_b[0]], p.case_table[0], osc, p.mem_table,
-                         p.ss_table, out, np.zeros((L.PATH_N, 2)), np.zeros((0, L.N_TS)))
+                         p.ss_table, p.bow_table, out, np.zeros((L.PATH_N, 2)), np.zeros((0, L.N_TS)))
     return L.STATUS_NAMES[code], out
 
 

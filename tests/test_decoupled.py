@@ -19,7 +19,7 @@ def scalar_mobility(scn, direction):
     a, b, c = scn.striking, scn.struck, scn.collision
     beta = math.radians(c.angle)
     psi = -beta
-    qx, qy = first_contact_point(a.bow, beta)
+    qx, qy = first_contact_point(a, beta)
     rax, ray = math.cos(psi) * qx - math.sin(psi) * qy, math.sin(psi) * qx + math.cos(psi) * qy
     rbx, rby = c.eccentricity * b.length - b.lcg, b.breadth / 2
     dx, dy = direction

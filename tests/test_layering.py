@@ -7,7 +7,7 @@ from pathlib import Path
 import collsim
 
 KERNELS = Path(collsim.__file__).parent / "kernels"
-ALLOWED_TOP = {"math", "numpy", "numba", "hashlib", "os", "pathlib"}
+ALLOWED_TOP = {"math", "numpy", "numba", "hashlib", "os", "pathlib", "shutil"}
 FORBIDDEN = ("collsim.model", "collsim.io", "collsim.cli", "collsim.pack", "collsim.single", "collsim.hydro",
              "pyarrow", "click", "tomllib", "pandas")
 

@@ -4,7 +4,7 @@
   the compile time.  Numba invalidates a cached function only when *its own* source file changes,
   not when a function it calls (in another file) does; so the cache folder is keyed by a hash of
   all kernel sources (``__pycache__/numba-<hash>`` beside them, unless ``NUMBA_CACHE_DIR`` is set):
-  an edited kernel can never run stale machine code;
+  an edited kernel can never run stale machine code, and the caches of earlier sources are removed;
 - ``fastmath=False``: IEEE semantics, so the same inputs give the same bits on every run, thread
   count and chunking (results are reproducible to the last bit);
 - ``error_model="numpy"``: division by zero gives inf/nan (caught as status ``non_finite``)
@@ -28,8 +28,20 @@ def _kernel_source_hash() -> str:
     return h.hexdigest()[:16]
 
 
+def _prune_stale(current: Path) -> None:
+    """Remove the caches of earlier kernel sources beside ``current`` (they can never be used again:
+    the sources they were compiled from are gone); errors (a read-only install) are ignored."""
+    import shutil
+
+    for old in current.parent.glob("numba-*"):
+        if old != current and old.is_dir():
+            shutil.rmtree(old, ignore_errors=True)
+
+
 if not os.environ.get("NUMBA_CACHE_DIR"):
-    numba.config.CACHE_DIR = str(Path(__file__).parent / "__pycache__" / f"numba-{_kernel_source_hash()}")
+    _cache = Path(__file__).parent / "__pycache__" / f"numba-{_kernel_source_hash()}"
+    numba.config.CACHE_DIR = str(_cache)
+    _prune_stale(_cache)
 
 
 def jit(fn=None, **overrides):

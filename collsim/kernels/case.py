@@ -18,7 +18,7 @@ fixed step:
   ``glancing_angle`` cases are not integrated; ``write_energies``/``write_damage`` fill the result
   row, where ``energy_balance`` and ``sloshing_roof`` are decided.  Nothing raises.
 
-The kernel's functions take the case's packed inputs as one tuple ``case = (sa, sb, cp, osc, ss)`` and
+The kernel's functions take the case's packed inputs as one tuple ``case = (sa, sb, cp, osc, ss, bw)`` and
 its work arrays as ``ws = (gg, grid, held, diag, Rs, cs, wk)`` (layouts GG_*, the crush history,
 HF_*, CD_*, R_*, CS_*, WK_*); all are allocated once per case, before the step loop.
 """
@@ -32,7 +32,8 @@ from .complementary import (beam_energy, beam_rhs, max_wave_ratio, mode_shape, s
 from .contact import VIRGIN, contact_eval, crushed_volume, friction_vreg
 from .hydro import drag_wrench, restoring_wrench
 from .integrator import N_STAGES, dp5_error_norm, dp5_solution, dp5_stage_state
-from .layout import (N_DOF, S_PHI, S_PSI, S_R, S_V, S_Y, S_Z, BALANCE_LIMIT, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN,
+from .layout import (BOW_TABLE, CP_FC_X, CP_FC_Y, CP_GLANCING, CP_GRID_DU, CP_GRID_DW, CP_GRID_HU, CP_GRID_HW,
+                     CP_GRID_ZA, SH_BOW_SHAPE, N_DOF, S_PHI, S_PSI, S_R, S_V, S_Y, S_Z, BALANCE_LIMIT, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN,
                      CD_FT, CD_FX, CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_TIP_X, CD_TIP_Y, CD_TIP_Z,
                      CD_VISITED, CD_VN, CP_ANGLE, CP_DRAG, CP_DT, CP_MIDPOINT_CONTACT, CP_N_ELEMENTS, CP_N_STEPS,
                      CP_NU, CP_OUTPUT_INTERVAL, CP_RESTORING, CP_RHO, CP_ROLL_LIMIT, CP_SLIDE, CP_SPEED,
@@ -78,16 +79,22 @@ def first_contact_xy(a, c, length, tip_x, beta):
 
 
 @jit
-def first_contact_point(sa, beta):
-    """:func:`first_contact_xy` of ship A's packed bulb."""
+def first_contact_point(sa, cp, beta):
+    """:func:`first_contact_xy` of ship A's packed bulb; a table bow's point comes packed with the case
+    (CP_FC_X, CP_FC_Y: ``collsim.bows.first_contact``)."""
+    if sa[SH_BOW_SHAPE] == BOW_TABLE:
+        return cp[CP_FC_X], cp[CP_FC_Y]
     return first_contact_xy(sa[SH_BOW_A], sa[SH_BOW_C], sa[SH_BOW_LEN], sa[SH_TIP_X], beta)
 
 
 @jit
-def glancing(sa, beta):
+def glancing(sa, cp, beta):
     """True when the first contact at angle β would lie on the rim of the usable bulb: the flank point
     touching first, at r_m = a|cos β|/(2c sin β), is beyond sqrt(length/c) — the bow above or behind
-    the bulb would strike, which the paraboloid does not describe (|cot β| >= 2·sqrt(length·c)/a)."""
+    the bulb would strike, which the paraboloid does not describe (|cot β| >= 2·sqrt(length·c)/a).
+    A table bow: when its first-contact point is beyond the described bow (CP_GLANCING)."""
+    if sa[SH_BOW_SHAPE] == BOW_TABLE:
+        return cp[CP_GLANCING] > 0.5
     a, c = sa[SH_BOW_A], sa[SH_BOW_C]
     return a * abs(math.cos(beta)) >= 2.0 * c * math.sin(beta) * math.sqrt(sa[SH_BOW_LEN] / c)
 
@@ -110,7 +117,7 @@ def initial_state(sa, sb, cp, y):
     zc = tip_z_inertial - z_eq_b
     psi = -beta
     cps, sps = math.cos(psi), math.sin(psi)
-    qx, qy = first_contact_point(sa, beta)
+    qx, qy = first_contact_point(sa, cp, beta)
     y[ST_B + S_Z] = z_eq_b
     y[ST_B + S_NU] = cp[CP_STRUCK_SPEED]
     y[ST_A] = xc - (cps * qx - sps * qy)
@@ -129,15 +136,22 @@ def grid_geometry(sa, sb, cp, gg):
     along e1 (the side's x direction projected on the grid plane) on both sides.
     """
     beta = cp[CP_ANGLE]
-    a, b, c, blen = sa[SH_BOW_A], sa[SH_BOW_B], sa[SH_BOW_C], sa[SH_BOW_LEN]
-    rr = math.sqrt(blen / c)
-    n_el = cp[CP_N_ELEMENTS]
-    du = 2.0 * a * rr / n_el
-    dw = 2.0 * b * rr / n_el
+    table = sa[SH_BOW_SHAPE] == BOW_TABLE
+    if table:
+        du, dw, za = cp[CP_GRID_DU], cp[CP_GRID_DW], cp[CP_GRID_ZA]
+    else:
+        a, b, c, blen = sa[SH_BOW_A], sa[SH_BOW_B], sa[SH_BOW_C], sa[SH_BOW_LEN]
+        rr = math.sqrt(blen / c)
+        n_el = cp[CP_N_ELEMENTS]
+        du = 2.0 * a * rr / n_el
+        dw = 2.0 * b * rr / n_el
+        if cp[CP_GRID_DU] > 0.0:           # solver.contact_cell
+            du, dw = cp[CP_GRID_DU], cp[CP_GRID_DW]
+        za = sa[SH_TIP_Z]
     z_eq_b = sb[SH_KG] - sb[SH_T]
     gg[GG_O] = cp[CP_X_CONTACT]
     gg[GG_O + 1] = 0.5 * sb[SH_B]
-    gg[GG_O + 2] = sa[SH_TIP_Z] + sa[SH_KG] - sa[SH_T] - z_eq_b
+    gg[GG_O + 2] = za + sa[SH_KG] - sa[SH_T] - z_eq_b
     cb, sbt = math.cos(beta), math.sin(beta)
     gg[GG_D0] = cb
     gg[GG_D0 + 1] = -sbt
@@ -152,8 +166,11 @@ def grid_geometry(sa, sb, cp, gg):
     gg[GG_N + 1] = -1.0
     gg[GG_N + 2] = 0.0
     gg[GG_PLANE] = 0.5 * sb[SH_B]
-    half_u = 1.2 * a * rr + cp[CP_SLIDE] * max(abs(sbt), 0.3) + 0.2 * blen * abs(cb)
-    half_w = 1.3 * b * rr
+    if table:
+        half_u, half_w = cp[CP_GRID_HU], cp[CP_GRID_HW]
+    else:
+        half_u = 1.2 * a * rr + cp[CP_SLIDE] * max(abs(sbt), 0.3) + 0.2 * blen * abs(cb)
+        half_w = 1.3 * b * rr
     nu = int(math.ceil(2.0 * half_u / du)) + 4
     nw = int(math.ceil(2.0 * half_w / dw)) + 4
     gg[GG_U0] = -0.5 * nu * du
@@ -186,7 +203,7 @@ def state_offsets(sa, sb):
 def ship_wrenches(y, case, ws, o_osc_a, o_osc_b, o_ss_a, o_ss_b):
     """The stage-wise wrenches on both ships (restoring, sloshing masses and their momentum, the memory
     force) into their WK_* slots, and the totals with the held contact and drag in WK_TOT_*."""
-    sa, sb, cp, osc, ss = case
+    sa, sb, cp, osc, ss, _ = case
     gg, grid, held, diag, Rs, cs, wk = ws
     restA = wk[WK_REST_A:WK_REST_A + 6]
     restB = wk[WK_REST_B:WK_REST_B + 6]
@@ -215,7 +232,7 @@ def collision_rhs(y, dydt, case, ws):
     memory force is the held convolution, or with state-space blocks the blocks' output at this stage
     (its states are integrated with the ships, so it needs no holding).  ``case`` is the tuple of the
     case's packed inputs (sa, sb, cp, osc, ss), ``ws`` its work arrays (gg, grid, held, diag, Rs, cs, wk)."""
-    sa, sb, cp, osc, ss = case
+    sa, sb, cp, osc, ss, _ = case
     gg, grid, held, diag, Rs, cs, wk = ws
     if cp[CP_STAGE_CONTACT] > 0.5:
         contact_eval(y, case, ws, False)
@@ -303,7 +320,7 @@ def _energy_balance(y, sa, sb, osc, e0):
 
 @jit
 def _record_ts(ts, row, t, y, case, ws, bal, wave):
-    sa, sb, cp, osc, ss = case
+    sa, sb, cp, osc, ss, _ = case
     gg, grid, held, diag, Rs, cs, wk = ws
     ts[row, TS_T] = t
     for i in range(12):
@@ -346,7 +363,7 @@ def evaluate_held(n, y, yev, K6, midpoint, case, mem, vh, ws):
     """The forces held over step n: the memory convolution (direct mode), then contact and drag at the
     step's start ("step") or at its midpoint predicted from the last step's final derivative K6
     (FSAL), y + ½Δt·f(y) ("midpoint": second order in Δt); the crush history advances there."""
-    sa, sb, cp, osc, ss = case
+    sa, sb, cp, osc, ss, _ = case
     gg, grid, held, diag, Rs, cs, wk = ws
     dt = cp[CP_DT]
     ye = y
@@ -418,7 +435,7 @@ def step_status(trk, diag, y, cp, n, n_max):
 def advance(y, stages, case, ws):
     """One step from y (in place); returns its error norm, or NaN if the new state is not finite."""
     K, ytmp, ynew = stages
-    _, _, cp, _, _ = case
+    _, _, cp, _, _, _ = case
     err = collision_step(y, cp[CP_DT], stages, case, ws)
     for i in range(y.shape[0]):
         if not math.isfinite(ynew[i]):
@@ -433,11 +450,11 @@ def advance(y, stages, case, ws):
 @jit
 def integrate(y, yev, stages, case, mem, vh, ws, trk, hist, ts):
     """The step loop; returns (status, time at the end, steps done)."""
-    sa, sb, cp, osc, ss = case
+    sa, sb, cp, osc, ss, _ = case
     gg, grid, held, diag, Rs, cs, wk = ws
     n_max = int(cp[CP_N_STEPS])
     dt = cp[CP_DT]
-    if glancing(sa, cp[CP_ANGLE]):
+    if glancing(sa, cp, cp[CP_ANGLE]):
         return STATUS_GLANCING, 0.0, 0            # nothing to integrate: the case is outside the bulb's range
     midpoint = cp[CP_MIDPOINT_CONTACT] > 0.5
     K = stages[0]
@@ -473,7 +490,7 @@ def integrate(y, yev, stages, case, mem, vh, ws, trk, hist, ts):
 def write_energies(out, y, case, trk, status):
     """Energy slots of the result row; returns the final status (numerics first, then the model's
     range: ``energy_balance`` before ``sloshing_roof``)."""
-    sa, sb, cp, osc, ss = case
+    sa, sb, cp, osc, ss, _ = case
     e0, wmax = trk[TR_E0], trk[TR_WMAX]
     out[OUT_AVAILABLE] = e0
     out[OUT_DEFORMATION] = wmax
@@ -554,13 +571,14 @@ def new_tracker():
 
 
 @jit
-def simulate_case(sa, sb, cp, osc, mem, ss, out, path, ts):
+def simulate_case(sa, sb, cp, osc, mem, ss, bw, out, path, ts):
     """Simulate one case; fill ``out`` (N_OUT), ``path`` (PATH_N × 2) and up to ``ts.shape[0]``
     rows of ``ts`` (N_TS columns; pass a 0-row array for none).  ``osc`` is the oscillator table
     the ships' SH_OSC_* slots point into, ``mem`` the retardation tables of their SH_MEM_* slots
     (radiation = "memory", convolution) and ``ss`` the state-space memory blocks of their SH_SS_*
-    slots (radiation = "memory", state space).  Returns the status code.  All scratch is allocated
-    here, once per case."""
+    slots (radiation = "memory", state space), ``bw`` the bow table a table bow's SH_BOW_TAB points
+    into (``collsim.kernels.fronts``).  Returns the status code.  All scratch is allocated here, once
+    per case."""
     n_max = int(cp[CP_N_STEPS])
     n_state = state_offsets(sa, sb)[4]
     y = np.zeros(n_state)
@@ -571,7 +589,7 @@ def simulate_case(sa, sb, cp, osc, mem, ss, out, path, ts):
     grid = np.full((nu, nw), VIRGIN)
     ws = (gg, grid, np.zeros(N_HELD), np.zeros(N_DIAG), np.zeros((N_ROT, 3, 3)),
           np.zeros(N_CS), np.zeros(N_WK))
-    case = (sa, sb, cp, osc, ss)
+    case = (sa, sb, cp, osc, ss, bw)
     hist = np.empty((n_max + 1, 4))
     vh = np.zeros((2, N_DOF, n_max + 1))          # velocity history for the radiation memory
     trk = new_tracker()

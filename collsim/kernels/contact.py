@@ -69,7 +69,8 @@ import math
 
 from ._jit import jit
 from .complementary import mode_shape
-from .layout import (N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
+from .fronts import face_point_table, table_deepest, table_footprint
+from .layout import (BOW_TABLE, BT_XREF, CS_DOFF, CS_PEN, SH_BOW_SHAPE, SH_BOW_TAB, N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
                      CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VISITED,
                      CD_VN, CP_DT, CP_MU, CP_SIGMA, CP_SPEED, CP_SPRINGBACK, CS_ACTIVE, CS_ALPHA, CS_CF, CS_CM,
                      CS_COSA, CS_D0, CS_DA, CS_DEPTH_O, CS_DN, CS_E1, CS_E2, CS_F, CS_FF, CS_FM, CS_M, CS_NA,
@@ -128,10 +129,11 @@ def deepest_point(sa, cs):
     cs[CS_RHO] = rho
     cs[CS_NCX] = ncx
     cs[CS_RM] = rm
+    return 0.0          # the paraboloid's penetration follows in closed form (write_contact)
 
 
 @jit
-def contact_frame(y, sa, sb, gg, Rs, cs):
+def contact_frame(y, sa, sb, bw, gg, Rs, cs):
     """Everything of one evaluation that does not depend on the column: the grid vectors, column
     direction and side normal in A's frame (q = R_BAᵀ(p − t)), the deepest bulb point, the girder's
     deflection there (it moves the side and its foam by φ(x_c)·p along B's y: a sliding bulb moves
@@ -149,7 +151,8 @@ def contact_frame(y, sa, sb, gg, Rs, cs):
         cs[CS_NA + i] = RBA[0, i] * gg[GG_N] + RBA[1, i] * gg[GG_N + 1] + RBA[2, i] * gg[GG_N + 2]
         cs[CS_RABT + i] = RBA[0, i] * t0 + RBA[1, i] * t1 + RBA[2, i] * t2
     Nx, Ny, Nz = gg[GG_N], gg[GG_N + 1], gg[GG_N + 2]
-    deepest_point(sa, cs)
+    table = sa[SH_BOW_SHAPE] == BOW_TABLE
+    phi_max = table_deepest(bw, int(sa[SH_BOW_TAB]), cs) if table else deepest_point(sa, cs)
     if sb[SH_BEAM_ON] > 0.5:
         xcb = RBA[0, 0] * cs[CS_QM] + RBA[0, 1] * cs[CS_QM + 1] + RBA[0, 2] * cs[CS_QM + 2] + t0
         gg[GG_PHI_C] = mode_shape(xcb + sb[SH_BEAM_X0], sb[SH_BEAM_L])
@@ -157,20 +160,23 @@ def contact_frame(y, sa, sb, gg, Rs, cs):
     bend_v = gg[GG_PHI_C] * y[BEAM_PD]
     plane = gg[GG_PLANE] + bend_w
     d_off = Nx * t0 + Ny * t1 + Nz * t2 + plane          # depth(q) = nA·q + d_off
+    cs[CS_DOFF] = d_off
+    cs[CS_PEN] = phi_max + d_off
     cs[CS_NE1] = Nx * gg[GG_E1] + Ny * gg[GG_E1 + 1] + Nz * gg[GG_E1 + 2]
     cs[CS_NE2] = Nx * gg[GG_E2] + Ny * gg[GG_E2 + 1] + Nz * gg[GG_E2 + 2]
     cs[CS_COSA] = Nx * gg[GG_D0] + Ny * gg[GG_D0 + 1] + Nz * gg[GG_D0 + 2]
     cs[CS_DEPTH_O] = Nx * ox + Ny * oy + Nz * oz + plane
     cs[CS_D0] = cs[CS_NA] * sa[SH_TIP_X] + cs[CS_NA + 2] * sa[SH_TIP_Z] + d_off
-    dA1, dA2 = cs[CS_DA + 1], cs[CS_DA + 2]
-    a, b, c = sa[SH_BOW_A], sa[SH_BOW_B], sa[SH_BOW_C]
-    ia2 = 1.0 / (a * a)
-    ib2 = 1.0 / (b * b)
-    cs[CS_IA2] = ia2
-    cs[CS_IB2] = ib2
-    cs[CS_H11] = 2.0 * c * ia2
-    cs[CS_H22] = 2.0 * c * ib2
-    cs[CS_ALPHA] = c * (dA1 * dA1 * ia2 + dA2 * dA2 * ib2)
+    if not table:
+        dA1, dA2 = cs[CS_DA + 1], cs[CS_DA + 2]
+        a, b, c = sa[SH_BOW_A], sa[SH_BOW_B], sa[SH_BOW_C]
+        ia2 = 1.0 / (a * a)
+        ib2 = 1.0 / (b * b)
+        cs[CS_IA2] = ia2
+        cs[CS_IB2] = ib2
+        cs[CS_H11] = 2.0 * c * ia2
+        cs[CS_H22] = 2.0 * c * ib2
+        cs[CS_ALPHA] = c * (dA1 * dA1 * ia2 + dA2 * dA2 * ib2)
     for i in range(3):
         cs[CS_VB + i] = RBA[0, i] * y[ST_B + S_U] + RBA[1, i] * y[ST_B + S_V] + RBA[2, i] * y[ST_B + S_W]
         cs[CS_OB + i] = RBA[0, i] * y[ST_B + S_P] + RBA[1, i] * y[ST_B + S_Q] + RBA[2, i] * y[ST_B + S_R]
@@ -194,7 +200,8 @@ def load_frame(sa, sb, cp, gg, cs):
             sa[SH_BOW_C], sa[SH_TIP_X], sa[SH_TIP_Z], sa[SH_BOW_LEN],
             gg[GG_DU], gg[GG_DW], gg[GG_U0], gg[GG_W0], gg[GG_O], gg[GG_O + 2], gg[GG_E1], gg[GG_E1 + 2],
             gg[GG_E2], gg[GG_E2 + 2], gg[GG_D0], gg[GG_D0 + 2], gg[GG_Z_KEEL], gg[GG_Z_DECK],
-            cp[CP_SIGMA], cp[CP_MU], cp[CP_SPRINGBACK], sb[SH_LCG], sb[SH_KG])
+            cp[CP_SIGMA], cp[CP_MU], cp[CP_SPRINGBACK], sb[SH_LCG], sb[SH_KG], int(sa[SH_BOW_SHAPE]),
+            int(sa[SH_BOW_TAB]))
 
 
 @jit
@@ -263,7 +270,7 @@ def face_point(fr, uc, wc):
     from the grid plane, q the face point in A's frame.  ``fr``: :func:`load_frame`."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
-     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b) = fr
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
     X = q0x + uc * e10 + wc * e20 - xt
     Y = q0y + uc * e11 + wc * e21
     Z = q0z + uc * e12 + wc * e22 - zt
@@ -283,22 +290,22 @@ def face_point(fr, uc, wc):
 
 
 @jit(inline="always")
-def coverage(fr, depth, sq, Gy, Gz):
+def coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss):
     """Fraction of the element below the side plane, from its depth range over the cell and the cell-mean
-    depth of the curved face (second order).  Returns (cov, s_u, s_w, s_uu, s_ww): the face's slope and
+    depth of the curved face (second order).  G = (1, G_y, G_z) is the front's gradient, H (h_yy, h_yz,
+    h_zz) its Hessian and gss = dᵀHd.  Returns (cov, s_u, s_w, s_uu, s_ww): the face's slope and
     curvature along the column per unit u and w."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
-     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b) = fr
-    gss = 2.0 * alpha
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
     su = -(e10 + Gy * e11 + Gz * e12) / sq
     sw = -(e20 + Gy * e21 + Gz * e22) / sq
     eps = abs(ne1 + cosa * su) * du + abs(ne2 + cosa * sw) * dw
     # curvature of the face along u and w: s_uu = −(g_uu + 2 g_us s_u + g_ss s_u²)/g_s
-    guu = h11 * e11 * e11 + h22 * e12 * e12
-    gww = h11 * e21 * e21 + h22 * e22 * e22
-    gus = h11 * e11 * da1 + h22 * e12 * da2
-    gws = h11 * e21 * da1 + h22 * e22 * da2
+    guu = hyy * e11 * e11 + 2.0 * hyz * e11 * e12 + hzz * e12 * e12
+    gww = hyy * e21 * e21 + 2.0 * hyz * e21 * e22 + hzz * e22 * e22
+    gus = hyy * e11 * da1 + hyz * (e11 * da2 + e12 * da1) + hzz * e12 * da2
+    gws = hyy * e21 * da1 + hyz * (e21 * da2 + e22 * da1) + hzz * e22 * da2
     suu = -(guu + 2.0 * gus * su + gss * su * su) / sq
     sww = -(gww + 2.0 * gws * sw + gss * sw * sw) / sq
     if eps > 0.0:
@@ -310,12 +317,12 @@ def coverage(fr, depth, sq, Gy, Gz):
 
 
 @jit(inline="always")
-def advancing_fraction(fr, su, sw, inx, iny, inz, gnorm, vn, vtx, vty, vtz):
+def advancing_fraction(fr, su, sw, inx, iny, inz, gnorm, vn, vtx, vty, vtz, hyy, hyz, hzz):
     """Part of the cell that advances into the foam (v·n > 0), v·n taken linear over the cell:
-    d(v·n)/du = (W × q_u)·n + v_t·(H q_u)/|G|, q_u = E1 + s_u d."""
+    d(v·n)/du = (W × q_u)·n + v_t·(H q_u)/|G|, q_u = E1 + s_u d, H the front's Hessian."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
-     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b) = fr
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
     qux = e10 + su * da0
     quy = e11 + su * da1
     quz = e12 + su * da2
@@ -323,9 +330,9 @@ def advancing_fraction(fr, su, sw, inx, iny, inz, gnorm, vn, vtx, vty, vtz):
     qwy = e21 + sw * da1
     qwz = e22 + sw * da2
     dvu = ((wy * quz - wz * quy) * inx + (wz * qux - wx * quz) * iny + (wx * quy - wy * qux) * inz
-           + (vty * h11 * quy + vtz * h22 * quz) / gnorm)
+           + (vty * hyy * quy + vty * hyz * quz + vtz * hyz * quy + vtz * hzz * quz) / gnorm)
     dvw = ((wy * qwz - wz * qwy) * inx + (wz * qwx - wx * qwz) * iny + (wx * qwy - wy * qwx) * inz
-           + (vty * h11 * qwy + vtz * h22 * qwz) / gnorm)
+           + (vty * hyy * qwy + vty * hyz * qwz + vtz * hyz * qwy + vtz * hzz * qwz) / gnorm)
     epsv = abs(dvu) * du + abs(dvw) * dw
     if epsv > 0.0:
         return min(max(0.5 + vn / epsv, 0.0), 1.0)
@@ -341,7 +348,7 @@ def traction_parts(fr, cov, adv, gap, suu, sww):
     half a cell past its crest, ⅛·|δ''|·Δ²).  Returns (m_crush, m_el, front)."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
-     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b) = fr
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
     if springback > 0.0:
         elastic = max(0.0, 1.0 - max(gap, 0.0) / springback)
     else:
@@ -362,7 +369,7 @@ def friction(fr, vreg, m_crush, m_el, smag, vx, vy, vz, vn, inx, iny, inz):
     elements).  Both regularised by v_reg (stiction)."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
-     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b) = fr
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
     vtx = vx - vn * inx
     vty = vy - vn * iny
     vtz = vz - vn * inz
@@ -391,39 +398,59 @@ def friction(fr, vreg, m_crush, m_el, smag, vx, vy, vz, vn, inx, iny, inz):
 
 
 #: what column_traction returns for a column without a loaded element
-NO_ELEMENT = (False, False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+NO_ELEMENT = (False, False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, math.inf, -math.inf,
+              math.inf, -math.inf, 0.0)
 
 
 @jit(inline="always")
-def column_element(i, j, fr):
-    """The element of column (i, j): where the bulb's front meets the column and how much of the cell
-    lies below the side plane.  Returns (found, depth, cov, s, sq, qx, qy, qz − z_t, pz, s_u, s_w,
-    s_uu, s_ww); ``found`` is False without a face on the usable bulb between keel and deck."""
+def front_point(fr, bw, uc, wc):
+    """Where column (u, w) meets the bow's front, for either shape: (found, s, G·d, qx, qy, qz − z_t,
+    G_y, G_z, h_yy, h_yz, h_zz, dᵀHd, margin), G = (1, G_y, G_z) the gradient of the front's
+    g = x − x_ref + F(y, z) and H its (y, z) Hessian; margin < 0 beyond the described bow."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
-     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b) = fr
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
+    if shape == BOW_TABLE:
+        X0 = q0x + uc * e10 + wc * e20
+        found, s, gd, qy, qz, Fy, Fz, Fyy, Fyz, Fzz, margin = face_point_table(
+            bw, tab, X0 - bw[tab + BT_XREF], q0y + uc * e11 + wc * e21, q0z + uc * e12 + wc * e22, da0, da1, da2)
+        gss = Fyy * da1 * da1 + 2.0 * Fyz * da1 * da2 + Fzz * da2 * da2
+        return found, s, gd, X0 + s * da0, qy, qz - zt, Fy, Fz, Fyy, Fyz, Fzz, gss, margin
+    found, s, sq, qx, qy, qzr = face_point(fr, uc, wc)
+    return (found, s, sq, qx, qy, qzr, 2.0 * c * qy * ia2, 2.0 * c * qzr * ib2, h11, 0.0, h22, 2.0 * alpha,
+            blen - (xt - qx))
+
+
+@jit(inline="always")
+def column_element(i, j, fr, bw):
+    """The element of column (i, j): where the bow's front meets the column and how much of the cell
+    lies below the side plane.  Returns (found, depth, cov, s, sq, qx, qy, qz − z_t, pz, s_u, s_w,
+    s_uu, s_ww, G_y, G_z, h_yy, h_yz, h_zz); ``found`` is False without a face on the described bow
+    between keel and deck."""
+    (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
+     ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
     uc = u0 + (i + 0.5) * du
     wc = w0 + (j + 0.5) * dw
-    found, s, sq, qx, qy, qzr = face_point(fr, uc, wc)
+    found, s, sq, qx, qy, qzr, Gy, Gz, hyy, hyz, hzz, gss, margin = front_point(fr, bw, uc, wc)
     pz = goz + uc * ge1z + wc * ge2z + s * gd0z
-    if not found or xt - qx > blen or pz < z_keel or pz > z_deck:
-        # no face, beyond the usable bulb (flagged as overrun), or above the deck / below the keel
-        return False, 0.0, 0.0, s, sq, qx, qy, qzr, pz, 0.0, 0.0, 0.0, 0.0
+    if not found or margin < 0.0 or pz < z_keel or pz > z_deck:
+        # no face, beyond the described bow (flagged as overrun), or above the deck / below the keel
+        return False, 0.0, 0.0, s, sq, qx, qy, qzr, pz, 0.0, 0.0, 0.0, 0.0, Gy, Gz, hyy, hyz, hzz
     depth = depth_o + uc * ne1 + wc * ne2 + s * cosa
-    cov, su, sw, suu, sww = coverage(fr, depth, sq, 2.0 * c * qy * ia2, 2.0 * c * qzr * ib2)
-    return True, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww
+    cov, su, sw, suu, sww = coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss)
+    return True, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz
 
 
 @jit(inline="always")
-def element_load(i, j, fr, vreg, dold, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww):
+def element_load(i, j, fr, vreg, dold, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz):
     """Tractions on a covered element whose column was crushed to ``dold`` before.  Returns (loaded,
     crushing with damage, N·|S| share, the face point q (3), the element's force (3), its friction part
-    (3), its crushing part (3), the damage point x, z (B frame), the crushing fraction)."""
+    (3), its crushing part (3), the extents x_lo, x_hi, z_lo, z_hi (B frame) of its crushed part
+    (:func:`crushed_extent`), the crushing fraction)."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
-     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b) = fr
-    Gy = 2.0 * c * qy * ia2
-    Gz = 2.0 * c * qzr * ib2
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
     # unit normal and relative velocity of the bulb point
     gnorm = math.sqrt(1.0 + Gy * Gy + Gz * Gz)
     inx = 1.0 / gnorm
@@ -434,7 +461,8 @@ def element_load(i, j, fr, vreg, dold, depth, cov, s, sq, qx, qy, qzr, pz, su, s
     vy = u0y + wz * qx - wx * qz
     vz = u0z + wx * qy - wy * qx
     vn = vx * inx + vy * iny + vz * inz
-    adv = advancing_fraction(fr, su, sw, inx, iny, inz, gnorm, vn, vx - vn * inx, vy - vn * iny, vz - vn * inz)
+    adv = advancing_fraction(fr, su, sw, inx, iny, inz, gnorm, vn, vx - vn * inx, vy - vn * iny, vz - vn * inz,
+                             hyy, hyz, hzz)
     m_crush, m_el, front = traction_parts(fr, cov, adv, dold - depth, suu, sww)
     m = m_crush + m_el
     if m <= 0.0:
@@ -445,10 +473,57 @@ def element_load(i, j, fr, vreg, dold, depth, cov, s, sq, qx, qy, qzr, pz, su, s
     smag = gnorm * area
     pc = sigma * m_crush * area
     ftx, fty, ftz = friction(fr, vreg, m_crush, m_el, smag, vx, vy, vz, vn, inx, iny, inz)
-    damaged = front and adv > 0.0 and depth > 0.0
-    px = gox + (u0 + (i + 0.5) * du) * ge1x + (w0 + (j + 0.5) * dw) * ge2x + s * gd0x + lcg_b
+    damaged = front and adv > 0.0 and m_crush > 0.0
+    xlo = zlo = math.inf
+    xhi = zhi = -math.inf
+    if damaged:
+        px = gox + (u0 + (i + 0.5) * du) * ge1x + (w0 + (j + 0.5) * dw) * ge2x + s * gd0x + lcg_b
+        xlo, xhi, zlo, zhi = crushed_extent(depth, ne1 + cosa * su, ne2 + cosa * sw, 0.5 * du, 0.5 * dw, px,
+                                            pz + kg_b, ge1x + su * gd0x, ge2x + sw * gd0x, ge1z + su * gd0z,
+                                            ge2z + sw * gd0z)
     return (True, damaged, pres * smag, qx, qy, qz, -pres * area + ftx, -pres * Gy * area + fty,
-            -pres * Gz * area + ftz, ftx, fty, ftz, -pc, -pc * Gy, -pc * Gz, px, pz + kg_b, m_crush, 0.0)
+            -pres * Gz * area + ftz, ftx, fty, ftz, -pc, -pc * Gy, -pc * Gz, xlo, xhi, zlo, zhi, m_crush)
+
+
+@jit(inline="always")
+def _extend(lo_x, hi_x, lo_z, hi_z, px, pz, xu, xw, zu, zw, du_, dw_):
+    x = px + xu * du_ + xw * dw_
+    z = pz + zu * du_ + zw * dw_
+    return min(lo_x, x), max(hi_x, x), min(lo_z, z), max(hi_z, z)
+
+
+@jit(inline="always")
+def _edge(lo_x, hi_x, lo_z, hi_z, d1, d2, u1, w1, u2, w2, px, pz, xu, xw, zu, zw):
+    """A cell corner (u1, w1) inside the crater, and where the crater's rim crosses the edge to the
+    next corner (u2, w2), added to the extents."""
+    if d1 >= 0.0:
+        lo_x, hi_x, lo_z, hi_z = _extend(lo_x, hi_x, lo_z, hi_z, px, pz, xu, xw, zu, zw, u1, w1)
+    if (d1 > 0.0) != (d2 > 0.0):
+        t = d1 / (d1 - d2)
+        lo_x, hi_x, lo_z, hi_z = _extend(lo_x, hi_x, lo_z, hi_z, px, pz, xu, xw, zu, zw, u1 + t * (u2 - u1),
+                                         w1 + t * (w2 - w1))
+    return lo_x, hi_x, lo_z, hi_z
+
+
+@jit(inline="always")
+def crushed_extent(depth, au, aw, hu, hw, px, pz, xu, xw, zu, zw):
+    """Extents (x_lo, x_hi, z_lo, z_hi) in B's frame of the part of a cell where the front is below
+    the side plane: the depth taken linear over the cell (centre value ``depth``, slopes a_u, a_w per
+    unit u, w; half sizes h_u, h_w), the crater's part of the cell is a polygon — the corners inside
+    and the rim's crossings of the edges — and its x, z extremes lie at those vertices (the face
+    point's x, z change by x_u, x_w, z_u, z_w per unit u, w).  Sub-cell damage extents: the damage
+    box does not snap to the crush grid."""
+    lo_x = lo_z = math.inf
+    hi_x = hi_z = -math.inf
+    d0 = depth - au * hu - aw * hw
+    d1 = depth + au * hu - aw * hw
+    d2 = depth + au * hu + aw * hw
+    d3 = depth - au * hu + aw * hw
+    lo_x, hi_x, lo_z, hi_z = _edge(lo_x, hi_x, lo_z, hi_z, d0, d1, -hu, -hw, hu, -hw, px, pz, xu, xw, zu, zw)
+    lo_x, hi_x, lo_z, hi_z = _edge(lo_x, hi_x, lo_z, hi_z, d1, d2, hu, -hw, hu, hw, px, pz, xu, xw, zu, zw)
+    lo_x, hi_x, lo_z, hi_z = _edge(lo_x, hi_x, lo_z, hi_z, d2, d3, hu, hw, -hu, hw, px, pz, xu, xw, zu, zw)
+    lo_x, hi_x, lo_z, hi_z = _edge(lo_x, hi_x, lo_z, hi_z, d3, d0, -hu, hw, -hu, -hw, px, pz, xu, xw, zu, zw)
+    return lo_x, hi_x, lo_z, hi_z
 
 
 @jit(inline="always")
@@ -459,7 +534,7 @@ def _accumulate(Fx, Fy, Fz, Mx, My, Mz, qx, qy, qz, fx, fy, fz):
 
 
 @jit
-def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, cs):
+def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs):
     """Σ over the columns of the footprint: forces and their moments about A's COG (total, friction,
     crushing), the normal-force sum, loaded elements and the damage extents, into the CS_* slots."""
     Fx = Fy = Fz = Mx = My = Mz = 0.0
@@ -470,7 +545,8 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, cs):
     xmin, xmax, zmin, zmax = math.inf, -math.inf, math.inf, -math.inf
     for i in range(i0, i1):
         for j in range(j0, j1):
-            found, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww = column_element(i, j, fr)
+            (found, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz,
+             hzz) = column_element(i, j, fr, bw)
             if not found:
                 continue
             dold = grid[i, j]
@@ -478,8 +554,9 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, cs):
                 grid[i, j] = depth                # the crush history
             if cov <= 0.0:
                 continue
-            (loaded, damaged, dn, qx, qy, qz, fx, fy, fz, ftx, fty, ftz, cfx, cfy, cfz, px, pzk, m_crush,
-             _) = element_load(i, j, fr, vreg, dold, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww)
+            (loaded, damaged, dn, qx, qy, qz, fx, fy, fz, ftx, fty, ftz, cfx, cfy, cfz, xlo, xhi, zlo, zhi,
+             m_crush) = element_load(i, j, fr, vreg, dold, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz,
+                               hyy, hyz, hzz)
             if not loaded:
                 continue
             nsum += dn
@@ -489,10 +566,10 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, cs):
             fFx, fFy, fFz, fMx, fMy, fMz = _accumulate(fFx, fFy, fFz, fMx, fMy, fMz, qx, qy, qz, ftx, fty, ftz)
             active += 1
             if damaged:
-                xmin = min(xmin, px)
-                xmax = max(xmax, px)
-                zmin = min(zmin, pzk)
-                zmax = max(zmax, pzk)
+                xmin = min(xmin, xlo)
+                xmax = max(xmax, xhi)
+                zmin = min(zmin, zlo)
+                zmax = max(zmax, zhi)
     _put3(cs, CS_F, Fx, Fy, Fz)
     _put3(cs, CS_M, Mx, My, Mz)
     _put3(cs, CS_FF, fFx, fFy, fFz)
@@ -523,10 +600,10 @@ def contact_eval(y, case, ws, update):
     held[HF_VREG]; writes the held contact, friction and crushing wrenches into ``held`` and the
     diagnostics into ``diag``; with ``update`` the crush history ``grid`` is advanced to this state.
     """
-    sa, sb, cp, _, _ = case
+    sa, sb, cp, _, _, bw = case
     gg, grid, held, diag, Rs, cs, _ = ws
     vreg = held[HF_VREG]
-    contact_frame(y, sa, sb, gg, Rs, cs)
+    contact_frame(y, sa, sb, bw, gg, Rs, cs)
     for k in range(CS_F, CS_ACTIVE + 1):
         cs[k] = 0.0
     cs[CS_XMIN] = math.inf
@@ -534,13 +611,19 @@ def contact_eval(y, case, ws, update):
     cs[CS_ZMIN] = math.inf
     cs[CS_ZMAX] = -math.inf
     grid_out = False
+    overrun = False
     visited = 0
-    rstar = immersed_radius(sa, cs)
-    if rstar > 0.0:
-        i0, i1, j0, j1, grid_out = footprint_box(sa, gg, Rs[R_BA], cs, rstar)
-        visited = max(i1 - i0, 0) * max(j1 - j0, 0)
-        integrate_footprint(i0, i1, j0, j1, grid, update, vreg, load_frame(sa, sb, cp, gg, cs), cs)
-    write_contact(sa, sb, gg, Rs[R_BA], cs, held, diag, grid_out, visited)
+    i0 = i1 = j0 = j1 = 0
+    if sa[SH_BOW_SHAPE] == BOW_TABLE:
+        i0, i1, j0, j1, grid_out, overrun = table_footprint(bw, int(sa[SH_BOW_TAB]), gg, Rs[R_BA], cs)
+    else:
+        rstar = immersed_radius(sa, cs)
+        if rstar > 0.0:
+            i0, i1, j0, j1, grid_out = footprint_box(sa, gg, Rs[R_BA], cs, rstar)
+    if i1 > i0 and j1 > j0:
+        visited = (i1 - i0) * (j1 - j0)
+        integrate_footprint(i0, i1, j0, j1, grid, update, vreg, load_frame(sa, sb, cp, gg, cs), bw, cs)
+    write_contact(sa, sb, gg, Rs[R_BA], cs, held, diag, grid_out, visited, overrun)
 
 
 @jit
@@ -554,8 +637,9 @@ def _store_pair(cs, o_f, o_m, RBA, held, o_a, o_b):
 
 
 @jit
-def write_contact(sa, sb, gg, RBA, cs, held, diag, grid_out, visited):
-    """Wrenches on both ships (held slots) and the evaluation's diagnostics (CD_* slots)."""
+def write_contact(sa, sb, gg, RBA, cs, held, diag, grid_out, visited, overrun):
+    """Wrenches on both ships (held slots) and the evaluation's diagnostics (CD_* slots); ``overrun``
+    from a table bow's footprint (the paraboloid's follows from its rim here)."""
     _store_pair(cs, CS_F, CS_M, RBA, held, HF_CONTACT_A, HF_CONTACT_B)
     _store_pair(cs, CS_FF, CS_FM, RBA, held, HF_FRICTION_A, HF_FRICTION_B)
     _store_pair(cs, CS_CF, CS_CM, RBA, held, HF_CRUSH_A, HF_CRUSH_B)
@@ -571,13 +655,18 @@ def write_contact(sa, sb, gg, RBA, cs, held, diag, grid_out, visited):
         diag[CD_FX + k] = held[HF_CONTACT_B + k]
         diag[CD_MX + k] = held[HF_CONTACT_B + 3 + k]
     xt, zt = sa[SH_TIP_X], sa[SH_TIP_Z]
-    rho, ncx, rm, d0 = cs[CS_RHO], cs[CS_NCX], cs[CS_RM], cs[CS_D0]
-    rrim = math.sqrt(sa[SH_BOW_LEN] / sa[SH_BOW_C])
-    diag[CD_PEN] = d0 - ncx * rm * rm + rho * rm
+    d0 = cs[CS_D0]
+    if sa[SH_BOW_SHAPE] == BOW_TABLE:
+        diag[CD_PEN] = cs[CS_PEN]
+    else:
+        rho, ncx, rm = cs[CS_RHO], cs[CS_NCX], cs[CS_RM]
+        rrim = math.sqrt(sa[SH_BOW_LEN] / sa[SH_BOW_C])
+        diag[CD_PEN] = d0 - ncx * rm * rm + rho * rm
+        overrun = (d0 - ncx * rrim * rrim + rho * rrim) > 0.0
     diag[CD_TIP_X] = RBA[0, 0] * xt + RBA[0, 2] * zt + cs[CS_T] + sb[SH_LCG]
     diag[CD_TIP_Y] = d0                        # relative to the (deflected) side
     diag[CD_TIP_Z] = RBA[2, 0] * xt + RBA[2, 2] * zt + cs[CS_T + 2] + sb[SH_KG]
-    diag[CD_OVERRUN] = 1.0 if (d0 - ncx * rrim * rrim + rho * rrim) > 0.0 else 0.0
+    diag[CD_OVERRUN] = 1.0 if overrun else 0.0
     diag[CD_GRID_OUT] = 1.0 if grid_out else 0.0
     diag[CD_ACTIVE] = cs[CS_ACTIVE]
     diag[CD_VISITED] = visited

@@ -67,7 +67,9 @@ SH_BOW_B = _s.take()        # paraboloid b [m]
 SH_BOW_C = _s.take()        # paraboloid c [m]
 SH_BOW_LEN = _s.take()      # usable axial length [m]
 SH_TIP_X = _s.take()        # tip, body x [m]
-SH_TIP_Z = _s.take()        # tip, body z [m]
+SH_TIP_Z = _s.take()        # tip, body z [m] (table shapes: the reference point of the path)
+SH_BOW_SHAPE = _s.take()    # BOW_PARABOLOID or BOW_TABLE
+SH_BOW_TAB = _s.take()      # table shapes: offset of the bow's block in the bow table (BT_*)
 SH_OSC_START = _s.take()    # first row of this ship's sloshing oscillators in the oscillator table
 SH_OSC_COUNT = _s.take()    # number of oscillators (tanks × 2 directions × modes; 0: liquid rigid)
 SH_BEAM_ON = _s.take()      # 1.0: first horizontal bending mode of the hull girder modelled
@@ -123,7 +125,33 @@ CP_OUTPUT_INTERVAL = _s.take()  # time-series sampling, in steps
 CP_N_ELEMENTS = _s.take()   # contact elements across the bulb at its usable length
 CP_SLIDE = _s.take()        # sliding allowance of the crush grid [m]
 CP_ROLL_LIMIT = _s.take()   # roll limit [rad]
+CP_FC_X = _s.take()         # table bows: the front point that touches the side first, A body x, y [m]
+CP_FC_Y = _s.take()
+CP_GLANCING = _s.take()     # table bows: 1.0 when that point is beyond the described bow
+CP_GRID_DU = _s.take()      # table bows: crush-grid cell sizes [m] (0: the paraboloid's own sizing)
+CP_GRID_DW = _s.take()
+CP_GRID_HU = _s.take()      # table bows: crush-grid half extents along e1 and e2 [m]
+CP_GRID_HW = _s.take()
+CP_GRID_ZA = _s.take()      # table bows: A body z of the grid's centre line [m]
 N_CASE = _s.n
+
+# ---------------------------------------------------------------- bow shapes and the bow table
+BOW_PARABOLOID = 0          # closed form from SH_BOW_A … SH_TIP_Z
+BOW_TABLE = 1               # a front table (collsim.bows) in the bow table from SH_BOW_TAB
+# one block per distinct table bow in the flat bow table: this header, then the bicubic
+# coefficients a[p, q] of each cell ((n_z − 1)·(n_y − 1)·16, cell (i, j) at 16·(i·(n_y − 1) + j)),
+# then the node values of F (n_z·n_y) and of the described margin M (n_z·n_y), row i = z_i, then a
+# lower bound of F over each cell ((n_z − 1)·(n_y − 1), in the coefficients' order)
+_s = _Slots()
+BT_NY = _s.take()           # nodes along y (y_j = j·h_y, y >= 0: the bow is mirror symmetric)
+BT_NZ = _s.take()           # nodes along z (z_i = z_0 + i·h_z, body frame)
+BT_HY = _s.take()
+BT_Z0 = _s.take()
+BT_HZ = _s.take()
+BT_XREF = _s.take()         # body x of the foremost point; the front is x = x_ref − F(y, z)
+BT_SLOPE = _s.take()        # largest |∇F| over the nodes
+BT_HEAD = _s.n
+BT_CELL = 16                # coefficients per cell
 
 # ---------------------------------------------------------------- state-space memory blocks
 # one row per real block (1 or 2 states) of a fitted retardation function K_ij: input ν_j, output
@@ -248,6 +276,8 @@ CS_XMAX = _s.take()
 CS_ZMIN = _s.take()
 CS_ZMAX = _s.take()
 CS_DN = _s.take(6)          # scratch of the point mobility (friction_vreg)
+CS_DOFF = _s.take()         # depth offset: depth(q) = N_A·q + CS_DOFF [m]
+CS_PEN = _s.take()          # table bows: depth of the deepest front point below the side plane [m]
 N_CS = _s.n
 
 # ---------------------------------------------------------------- rotation scratch (Rs[k], 3×3 each)

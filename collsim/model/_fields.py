@@ -49,10 +49,12 @@ def one_of(*choices) -> Rule:
 
 
 def fld(default=dataclasses.MISSING, *, kind: type | tuple = float, unit: str = "", rule: Rule | None = None,
-        length: int | None = None, doc: str = "", optional: bool = False):
+        length: int | None = None, doc: str = "", optional: bool = False, omit_default: bool = False):
     """Declare a model field.  ``kind`` is float, int, bool, str, tuple (of floats, ``length``) or
-    "table" (rows of ``length`` floats, checked for type here and for meaning by the owner)."""
-    md = dict(kind=kind, unit=unit, rule=rule, length=length, doc=doc, optional=optional)
+    "table" (rows of ``length`` floats, checked for type here and for meaning by the owner).
+    ``omit_default``: left out of the canonical form (hashes, provenance) while at its default, so
+    that adding the key leaves the hashes of existing scenarios unchanged."""
+    md = dict(kind=kind, unit=unit, rule=rule, length=length, doc=doc, optional=optional, omit_default=omit_default)
     if isinstance(default, (list, tuple)):
         return dataclasses.field(default=tuple(tuple(r) if isinstance(r, (list, tuple)) else r for r in default),
                                  metadata=md)
@@ -183,7 +185,15 @@ def to_mapping(obj) -> Any:
     """Canonical plain-data form of a model object (used for hashing and provenance)."""
     cls = type(obj)
     if cls in _FIELD_NAMES or dataclasses.is_dataclass(obj):
-        return {name: to_mapping(getattr(obj, name)) for name in _names(cls)}
+        names = obj.mapping_fields() if hasattr(obj, "mapping_fields") else _names(cls)
+        out = {}
+        for name in names:
+            v = getattr(obj, name)
+            f = obj.__dataclass_fields__[name]
+            if f.metadata.get("omit_default") and v == f.default:
+                continue
+            out[name] = to_mapping(v)
+        return out
     if isinstance(obj, (list, tuple)):
         return [to_mapping(x) for x in obj]
     return obj

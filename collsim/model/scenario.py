@@ -15,7 +15,7 @@ from typing import Any
 
 from ..errors import ScenarioError, ScenarioFileError
 from ._fields import MODEL, Rule, check, fld, from_mapping, keyfield, one_of, open_, positive, to_mapping
-from .ship import Bow, HullGirder, Ship, Side, build_tanks
+from .ship import Bow, HullGirder, Ship, Side, build_tanks, build_waterlines
 
 FORMAT_VERSION = 1
 #: Full-scale length of the thesis's inland tankers (λ = 35 × 2.29 m): the time step that converged
@@ -68,6 +68,10 @@ class Solver:
     output_interval: int = fld(1, kind=int, rule=Rule(lambda v: v >= 1, "must be >= 1"))
     contact_elements: int = fld(48, kind=int, rule=Rule(lambda v: 8 <= v <= 400, "must be in [8, 400]"),
                                 doc="integration elements across the bulb's width at its usable length")
+    contact_cell: tuple | None = fld(None, kind=tuple, length=2, unit="m", rule=positive(), optional=True,
+                                     omit_default=True,
+                                     doc="crush-grid cell size [horizontal, vertical] (default: from "
+                                         "contact_elements)")
     contact_slide: float = fld(0.25, kind=float, rule=Rule(lambda v: 0 <= v <= 2, "must be in [0, 2]"),
                                doc="sliding allowance of the crush-history grid, fraction of L_B")
     roll_limit: float = fld(10.0, kind=float, unit="deg", rule=Rule(lambda v: 0 < v <= 45, "must be in (0, 45]"))
@@ -117,8 +121,14 @@ class Scenario:
             raise ScenarioError("collision.eccentricity", "contact point off the struck ship's parallel side",
                                 self.collision.eccentricity,
                                 f"|eccentricity| <= struck.side.parallel_midbody/2 = {half:g}")
-        z_tip_b = a.bow.tip[1] - a.draught + b.draught      # tip height above B's keel
-        if not 0.0 < z_tip_b < b.depth:
+        z_tip_b = a.bow.tip[1] - a.draught + b.draught if a.bow.has_bulb else None  # tip height above B's keel
+        if z_tip_b is None:
+            lo, hi = (w.z - a.draught + b.draught for w in (a.bow.waterlines[0], a.bow.waterlines[-1]))
+            if hi <= 0.0 or lo >= b.depth:
+                raise ScenarioError("striking.bow.waterlines", "the bow's waterlines miss the struck ship's side "
+                                    f"(they span {lo:g} to {hi:g} m above B's keel)", [lo, hi],
+                                    f"an overlap with 0 to {b.depth:g} m above B's keel")
+        elif not 0.0 < z_tip_b < b.depth:
             raise ScenarioError("striking.bow.tip", "bulb tip misses the struck ship's side (its height above "
                                 f"B's keel is {z_tip_b:g} m)", a.bow.tip, f"tip z between {a.draught - b.draught:g} and "
                                 f"{a.draught - b.draught + b.depth:g} m above A's keel")
@@ -134,8 +144,14 @@ class Scenario:
     # ----- derived settings -----
     @property
     def contact_stiffness(self) -> float:
-        """k = π σ_c a b / c [N/m]: force per normal penetration of the paraboloid (oracle 1)."""
+        """k = π σ_c a b / c [N/m]: force per normal penetration of the paraboloid (oracle 1); for the
+        other bow shapes the largest slope σ_c·dA_cut/dδ of the front's own force law at β = 90°
+        over its described depth (``collsim.bows.stiffness``)."""
         bow = self.striking.bow
+        if bow.shape != "paraboloid":
+            from ..bows import stiffness
+
+            return stiffness(self.striking, 90.0) * self.struck.side.crushing_strength
         return math.pi * self.struck.side.crushing_strength * bow.a * bow.b / bow.c
 
     @property
@@ -150,7 +166,12 @@ class Scenario:
     @property
     def oblique_stiffness(self) -> float:
         """k_β = k / sin²β [N/m]: the paraboloid's normal force per normal penetration when pressed
-        into the side at the collision angle (the decoupled models' force law)."""
+        into the side at the collision angle (the decoupled models' force law); other bow shapes: the
+        largest slope of their own force law at the collision angle (``collsim.bows.stiffness``)."""
+        if self.striking.bow.shape != "paraboloid":
+            from ..bows import stiffness
+
+            return stiffness(self.striking, self.collision.angle) * self.struck.side.crushing_strength
         return self.contact_stiffness / math.sin(math.radians(self.collision.angle)) ** 2
 
     @property
@@ -223,7 +244,7 @@ def _memo(build):
 def _ship_builder(kind: str):
     def build(value, key):
         nested = {"tanks": build_tanks,
-                  "bow": lambda v, k: from_mapping(Bow, v, k),
+                  "bow": lambda v, k: from_mapping(Bow, v, k, {"waterlines": build_waterlines}),
                   "side": lambda v, k: from_mapping(Side, v, k),
                   "hull_girder": lambda v, k: from_mapping(HullGirder, v, k)}
         return from_mapping(Ship, value, key, nested)

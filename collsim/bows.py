@@ -1,0 +1,427 @@
+"""Front surfaces of the striking bow (docs/model.md §4.1): the tables the kernel integrates over,
+and the shape's own force law for the decoupled estimates and the checks.
+
+Every bow is a front surface seen from ahead, a graph over A's (y, z) plane::
+
+    x_front(y, z) = x_ref − F(y, z),   F >= 0 the axial depth behind the bow's foremost point x_ref
+
+(A's body frame: x forward, z up from the COG).  The columns of the contact integrator run along A's
+x axis, so each meets the front once; a bulb's neck or anything else hidden behind the front from
+ahead is never reached by the flat side and is not described.
+
+- ``paraboloid``: F = (x_ref − x_tip) + c[(y/a)² + ((z − z_tip)/b)²] in closed form in the kernel.
+- ``bulb_and_stem``: F = min(F_bulb, F_hull), the union of the paraboloid bulb and the hull above
+  and behind it.  The hull's stem line is raked: x_stem(z) = x_s + max(z − z_s, 0)·tan(rake), below
+  the stem foot z_s it stands vertically behind the bulb; its waterlines leave the stem at the
+  entrance half-angle α, rounded at the stem: half-breadth y at the axial distance h behind the stem
+  with h(y) = (sqrt(y² + ρ²) − ρ)/tan α (a hyperbola: radius of curvature ρ·tan α at the stem,
+  asymptotically the wedge y = h·tan α), described out to the ship's half-breadth.  The bulb is
+  described to its usable length, the hull to the half-breadth; beyond either the bow is not
+  described and a contact there ends the case as ``bow_overrun``.
+- ``waterlines``: a lines plan.  Each waterline's offsets (x, y) from its stem aft give x(y) by a
+  cubic spline through the waterline mirrored about the centre plane (smooth at the stem, exact
+  for a parabola); at each half-breadth the waterlines are joined by a cubic spline in z.  Offsets
+  that the part of the waterline ahead of them hides (the half-breadth falling again aft, a bulb's
+  neck) are dropped: the front seen from ahead is their running maximum.  Described up to the last
+  offset of each waterline and between the lowest and the highest waterline; beyond the last offset
+  the spline's end polynomial continues the surface (so that the splines in z stay exact for a
+  paraboloid), marked undescribed.
+
+Table (both table shapes): F on a regular grid of nodes y_j = j·h_y (y >= 0; the bow is mirror
+symmetric, F(−y, z) = F(y, z)), z_i = z_0 + i·h_z, node derivatives by central differences
+(mirrored at y = 0), one bicubic Hermite patch per cell (C¹, exact for quadratics, so a paraboloid
+is reproduced exactly), and a margin M >= 0 where the bow is described, interpolated bilinearly.
+"""
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+#: bicubic Hermite basis: p(t, u) = [1 t t² t³]·A·K·Aᵀ·[1 u u² u³]ᵀ
+_A = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [-3.0, 3.0, -2.0, -1.0], [2.0, -2.0, 1.0, 1.0]])
+#: fine sampling of the front for the force law, per direction
+FORCE_LAW_SAMPLES = 481
+#: default stem radius as a fraction of the ship's breadth (an estimate: bar and plate stems of
+#: 80–150 m ships are rounded with some 0.2–0.5 m)
+STEM_RADIUS_FRACTION = 0.02
+
+
+@dataclass(frozen=True, eq=False)
+class FrontTable:
+    """A bow's front on a node grid (body frame): F[i, j] at y_j = j·hy, z_i = z0 + i·hz, and the
+    described margin M[i, j] (axial metres, >= 0 where described).  ``tip`` is the bow's reference
+    point (x, z) for the penetration path: the bulb tip, or the foremost point of the stem."""
+
+    x_ref: float
+    hy: float
+    z0: float
+    hz: float
+    F: np.ndarray
+    M: np.ndarray
+    tip: tuple
+
+    @property
+    def ny(self) -> int:
+        return self.F.shape[1]
+
+    @property
+    def nz(self) -> int:
+        return self.F.shape[0]
+
+    @property
+    def y_max(self) -> float:
+        return (self.ny - 1) * self.hy
+
+    @property
+    def z_max(self) -> float:
+        return self.z0 + (self.nz - 1) * self.hz
+
+    @functools.cached_property
+    def derivatives(self):
+        """Node derivatives (F_y, F_z, F_yz) by central differences, F mirrored about y = 0."""
+        F = self.F
+        ext = np.concatenate([F[:, 1:2], F], axis=1)                # F(−h_y) = F(h_y)
+        Fy = np.empty_like(F)
+        Fy[:, :-1] = (ext[:, 2:] - ext[:, :-2]) / (2 * self.hy)
+        Fy[:, -1] = (3 * F[:, -1] - 4 * F[:, -2] + F[:, -3]) / (2 * self.hy)
+
+        def dz(G):
+            out = np.empty_like(G)
+            out[1:-1] = (G[2:] - G[:-2]) / (2 * self.hz)
+            out[0] = (-3 * G[0] + 4 * G[1] - G[2]) / (2 * self.hz)
+            out[-1] = (3 * G[-1] - 4 * G[-2] + G[-3]) / (2 * self.hz)
+            return out
+
+        return Fy, dz(F), dz(Fy)
+
+    @functools.cached_property
+    def coefficients(self) -> np.ndarray:
+        """(nz − 1, ny − 1, 4, 4): a[p, q] of t^p u^q, t = (y − y_j)/h_y, u = (z − z_i)/h_z."""
+        F, (Fy, Fz, Fyz) = self.F, self.derivatives
+        hy, hz = self.hy, self.hz
+        K = np.empty((self.nz - 1, self.ny - 1, 4, 4))
+        for (a, b), (di, dj) in {(0, 0): (0, 0), (1, 0): (0, 1), (0, 1): (1, 0), (1, 1): (1, 1)}.items():
+            s_i = slice(di, di + self.nz - 1)
+            s_j = slice(dj, dj + self.ny - 1)
+            K[:, :, a, b] = F[s_i, s_j]
+            K[:, :, a, 2 + b] = Fz[s_i, s_j] * hz
+            K[:, :, 2 + a, b] = Fy[s_i, s_j] * hy
+            K[:, :, 2 + a, 2 + b] = Fyz[s_i, s_j] * hy * hz
+        return np.einsum("pa,ijab,qb->ijpq", _A, K, _A)
+
+    def evaluate(self, y, z):
+        """(F, F_y, F_z, F_yy, F_yz, F_zz) at body (y, z) (arrays), the patches extrapolated outside."""
+        y, z = np.broadcast_arrays(np.asarray(y, float), np.asarray(z, float))
+        sg = np.where(y < 0.0, -1.0, 1.0)
+        ty, uz = np.abs(y) / self.hy, (z - self.z0) / self.hz
+        j = np.clip(np.floor(ty).astype(int), 0, self.ny - 2)
+        i = np.clip(np.floor(uz).astype(int), 0, self.nz - 2)
+        t, u = ty - j, uz - i
+        a = self.coefficients[i, j]
+        P = np.arange(4)
+        tp, up = t[..., None] ** P, u[..., None] ** P
+        dtp = np.concatenate([np.zeros_like(t)[..., None], tp[..., :3] * P[1:]], -1)
+        dup = np.concatenate([np.zeros_like(u)[..., None], up[..., :3] * P[1:]], -1)
+        d2tp = np.concatenate([np.zeros(t.shape + (2,)), tp[..., :2] * (P[2:] * (P[2:] - 1))], -1)
+        d2up = np.concatenate([np.zeros(u.shape + (2,)), up[..., :2] * (P[2:] * (P[2:] - 1))], -1)
+
+        def form(bt, bu):
+            return np.einsum("...p,...pq,...q->...", bt, a, bu)
+
+        hy, hz = self.hy, self.hz
+        return (form(tp, up), sg * form(dtp, up) / hy, form(tp, dup) / hz, form(d2tp, up) / hy ** 2,
+                sg * form(dtp, dup) / (hy * hz), form(tp, d2up) / hz ** 2)
+
+    def margin(self, y, z):
+        """Described margin (bilinear in the node values); < 0 where the bow is not described."""
+        y, z = np.broadcast_arrays(np.abs(np.asarray(y, float)), np.asarray(z, float))
+        ty, uz = y / self.hy, (z - self.z0) / self.hz
+        j = np.clip(np.floor(ty).astype(int), 0, self.ny - 2)
+        i = np.clip(np.floor(uz).astype(int), 0, self.nz - 2)
+        t, u = ty - j, uz - i
+        M = self.M
+        return ((1 - t) * (1 - u) * M[i, j] + t * (1 - u) * M[i, j + 1] + (1 - t) * u * M[i + 1, j]
+                + t * u * M[i + 1, j + 1])
+
+    def inside(self, y, z):
+        """Within the table's (y, z) domain (outside it there is no bow)."""
+        return (np.abs(y) <= self.y_max * (1 + 1e-12)) & (z >= self.z0) & (z <= self.z_max)
+
+    @functools.cached_property
+    def cell_min(self) -> np.ndarray:
+        """(nz − 1, ny − 1): a lower bound of F over each cell's patch (sampled 7 × 7, less 5 % of the
+        patch's sampled range): no point of the cell lies further forward."""
+        t = np.linspace(0.0, 1.0, 7)
+        P = np.arange(4)
+        T = t[:, None] ** P                                        # (7, 4)
+        vals = np.einsum("sp,ijpq,rq->ijsr", T, self.coefficients, T)
+        lo, hi = vals.min(axis=(2, 3)), vals.max(axis=(2, 3))
+        return lo - 0.05 * (hi - lo)
+
+    @functools.cached_property
+    def slope_max(self) -> float:
+        Fy, Fz, _ = self.derivatives
+        return float(np.sqrt(Fy ** 2 + Fz ** 2).max())
+
+
+# ----------------------------------------------------------------------------- the shapes
+def _node_counts(extent_y: float, extent_z: float, h_y: float, h_z: float) -> tuple[int, int]:
+    ny = int(min(max(math.ceil(extent_y / h_y), 24), 160)) + 1
+    nz = int(min(max(math.ceil(extent_z / h_z), 24), 160)) + 1
+    return ny, nz
+
+
+def bulb_and_stem_closed_form(ship):
+    """(F(y, z), M(y, z), x_ref, tip) of a ``bulb_and_stem`` bow, vectorised, body frame: the closed
+    form the table samples (the module docstring)."""
+    bow = ship.bow
+    a, b, c, blen = bow.a, bow.b, bow.c, bow.length
+    xt, zt = bow.tip[0], ship.z_body(bow.tip[1])
+    xs, zs = bow.stem_foot[0], ship.z_body(bow.stem_foot[1])
+    tr = math.tan(math.radians(bow.stem_rake))
+    rho = bow.stem_radius if bow.stem_radius is not None else STEM_RADIUS_FRACTION * ship.breadth
+    if bow.entrance_angle is not None:
+        ta = math.tan(math.radians(bow.entrance_angle))
+    else:
+        dist, hb = bow.stem_half_breadth
+        ta = (math.hypot(hb, rho) - rho) / dist
+    half = 0.5 * ship.breadth
+    h_end = (math.hypot(half, rho) - rho) / ta
+    z_deck = ship.z_body(ship.depth)
+    x_ref = max(xt, xs + max(z_deck - zs, 0.0) * tr)
+
+    def F_M(y, z):
+        y, z = np.asarray(y, float), np.asarray(z, float)
+        fb = (x_ref - xt) + c * ((y / a) ** 2 + ((z - zt) / b) ** 2)
+        h = (np.sqrt(y * y + rho * rho) - rho) / ta
+        fh = x_ref - (xs + np.maximum(z - zs, 0.0) * tr) + h
+        bulb = fb < fh
+        return np.where(bulb, fb, fh), np.where(bulb, (x_ref - xt + blen) - fb, h_end - h)
+
+    return F_M, x_ref, (xt, zt)
+
+
+def _bulb_and_stem_table(ship) -> FrontTable:
+    bow = ship.bow
+    F_M, x_ref, tip = bulb_and_stem_closed_form(ship)
+    rr = math.sqrt(bow.length / bow.c)
+    rho = bow.stem_radius if bow.stem_radius is not None else STEM_RADIUS_FRACTION * ship.breadth
+    y_max = 1.05 * max(0.5 * ship.breadth, bow.a * rr)
+    z_lo, z_hi = ship.z_body(0.0), ship.z_body(ship.depth)
+    ny, nz = _node_counts(y_max, z_hi - z_lo, min(bow.a * rr / 8, max(rho, y_max / 48)), bow.b * rr / 8)
+    y = np.linspace(0.0, y_max, ny)
+    z = np.linspace(z_lo, z_hi, nz)
+    F, M = F_M(y[None, :], z[:, None])
+    return FrontTable(x_ref=x_ref, hy=y[1], z0=z_lo, hz=z[1] - z[0], F=F, M=M, tip=tip)
+
+
+def _spline(x, y):
+    from scipy.interpolate import CubicSpline
+
+    if len(x) == 2:
+        return lambda v, nu=0: (np.interp(v, x, y) if nu == 0 else np.full_like(np.asarray(v, float),
+                                                                                  (y[1] - y[0]) / (x[1] - x[0])))
+    return CubicSpline(x, y)
+
+
+def visible_offsets(offsets) -> tuple[np.ndarray, np.ndarray]:
+    """A waterline's (x, y) offsets as seen from ahead: the running maximum of the half-breadth from
+    the stem aft, keeping the foremost offset of each new half-breadth (hidden ones dropped)."""
+    xs, ys = [offsets[0][0]], [0.0]
+    for x, y in offsets[1:]:
+        if y > ys[-1]:
+            xs.append(x)
+            ys.append(y)
+    return np.array(xs), np.array(ys)
+
+
+def _waterline_table(ship) -> FrontTable:
+    wls = ship.bow.waterlines
+    lines = [visible_offsets(w.offsets) for w in wls]
+    x_ref = max(x[0] for x, _ in lines)
+    y_max = 1.02 * max(y[-1] for _, y in lines)
+    zk = np.array([ship.z_body(w.z) for w in wls])
+    n_off = max(len(x) for x, _ in lines)
+    ny, nz = _node_counts(y_max, zk[-1] - zk[0], y_max / max(4 * n_off, 24), (zk[-1] - zk[0]) / max(4 * len(zk), 24))
+    yn = np.linspace(0.0, y_max, ny)
+    Fk = np.empty((len(zk), ny))
+    Mk = np.empty((len(zk), ny))
+    for k, (x, y) in enumerate(lines):
+        if len(y) >= 3:          # x(y) through the waterline mirrored about the centre plane
+            sp = _spline(np.concatenate([-y[:0:-1], y]), np.concatenate([x[:0:-1], x]))
+        else:
+            sp = _spline(y, x)
+        xv = sp(yn)                  # beyond the last offset: the end polynomial (not described)
+        Fk[k] = x_ref - xv
+        Mk[k] = xv - x[-1]
+    zn = np.linspace(zk[0], zk[-1], nz)
+    F = np.empty((nz, ny))
+    M = np.empty((nz, ny))
+    for j in range(ny):
+        F[:, j] = _spline(zk, Fk[:, j])(zn)
+        M[:, j] = np.interp(zn, zk, Mk[:, j])
+    i0 = int(np.argmin(F[:, 0]))
+    return FrontTable(x_ref=x_ref, hy=yn[1], z0=zk[0], hz=zn[1] - zn[0], F=F, M=M, tip=(x_ref - F[i0, 0], zn[i0]))
+
+
+@functools.lru_cache(maxsize=64)
+def front_table(ship) -> FrontTable:
+    """The front table of a ship's ``bulb_and_stem`` or ``waterlines`` bow (memoised per ship)."""
+    shape = ship.bow.shape
+    if shape == "bulb_and_stem":
+        return _bulb_and_stem_table(ship)
+    if shape == "waterlines":
+        return _waterline_table(ship)
+    raise ValueError(f"no front table for shape {shape!r}")
+
+
+# ----------------------------------------------------------------------------- the force law
+@dataclass(frozen=True)
+class Sample:
+    """The front sampled finely over its (y, z) domain: points, F and the described mask."""
+
+    y: np.ndarray
+    z: np.ndarray
+    F: np.ndarray
+    described: np.ndarray
+    cell: float            # area of one sample cell in the (y, z) plane [m²]
+
+
+@functools.lru_cache(maxsize=64)
+def _sample(ship) -> Sample:
+    tab = front_table(ship)
+    n = FORCE_LAW_SAMPLES
+    ys = np.linspace(-tab.y_max, tab.y_max, n)
+    zs = np.linspace(tab.z0, tab.z_max, n)
+    hy, hz = ys[1] - ys[0], zs[1] - zs[0]
+    Y, Z = np.meshgrid(ys, zs)
+    F = tab.evaluate(Y, Z)[0]
+    return Sample(y=Y.ravel(), z=Z.ravel(), F=F.ravel(), described=tab.margin(Y, Z).ravel() >= 0.0, cell=hy * hz)
+
+
+def _phi(s: Sample, x_ref: float, beta: float) -> np.ndarray:
+    """Depth along the side's inward normal n = (sin β, −cos β, 0) (A frame at t = 0), up to a constant."""
+    return math.sin(beta) * (x_ref - s.F) - math.cos(beta) * s.y
+
+
+def first_contact(ship, angle_deg: float) -> tuple[float, float, float, bool]:
+    """(x, y, z) in A's body frame of the front point that touches a side at angle β first, and
+    whether that point is beyond the described bow (the case would be ``glancing_angle``)."""
+    tab, s = front_table(ship), _sample(ship)
+    beta = math.radians(angle_deg)
+    phi = _phi(s, tab.x_ref, beta)
+    k = int(np.argmax(phi))
+    y, z = s.y[k], s.z[k]
+    # refine on the smooth surface: maximise sin β (x_ref − F) − cos β y (Newton, few steps)
+    sb, cb = math.sin(beta), math.cos(beta)
+    for _ in range(6):
+        F, Fy, Fz, Fyy, Fyz, Fzz = (float(v) for v in tab.evaluate(y, z))
+        g = np.array([-sb * Fy - cb, -sb * Fz])
+        H = -sb * np.array([[Fyy, Fyz], [Fyz, Fzz]])
+        try:
+            step = -np.linalg.solve(H, g)
+        except np.linalg.LinAlgError:
+            break
+        if not np.all(np.isfinite(step)) or np.hypot(*step) > 2 * max(tab.hy, tab.hz) or np.linalg.det(H) <= 0:
+            break
+        y, z = float(np.clip(y + step[0], -tab.y_max, tab.y_max)), float(np.clip(z + step[1], tab.z0, tab.z_max))
+    F = float(tab.evaluate(y, z)[0])
+    return tab.x_ref - F, y, z, bool(tab.margin(y, z) < 0.0)
+
+
+@dataclass(frozen=True)
+class ForceLaw:
+    """σ_c-free force law of a bow pressed into a side at angle β along the side's normal (A frame at
+    t = 0, no rotation): at normal depth δ the cut of the side plane through the bow has the area
+    A(δ) (on the side plane), so the normal force is σ_c·A(δ) and the work σ_c·W(δ), W = ∫A dδ."""
+
+    depths: np.ndarray      # sorted normal depths below the first contact of the sample cells [m]
+    weight: float           # side-plane area of one sample cell [m²]
+    described_depth: float  # the depth at which the cut first reaches an undescribed part [m]
+    s: Sample
+    phi: np.ndarray
+    beta: float
+
+    def area(self, delta):
+        return self.weight * np.searchsorted(self.depths, delta, side="right")
+
+    def work(self, delta):
+        delta = np.asarray(delta, float)
+        n = np.searchsorted(self.depths, delta, side="right")
+        csum = np.concatenate([[0.0], np.cumsum(self.depths)])
+        return self.weight * (n * delta - csum[n])
+
+    def depth_for(self, work: float) -> float:
+        """δ with W(δ) = work (the decoupled penetration for the normal energy / σ_c)."""
+        if work <= 0.0:
+            return 0.0
+        csum = np.cumsum(self.depths)
+        n = np.arange(1, len(self.depths) + 1)
+        w_at = self.weight * (n * self.depths - csum)           # W at each sample depth
+        k = int(np.searchsorted(w_at, work))
+        if k >= len(self.depths):
+            k = len(self.depths)
+            return float((work / self.weight + csum[-1]) / k)
+        return float((work / self.weight + (csum[k - 1] if k else 0.0)) / max(k, 1))
+
+    def extent(self, delta: float) -> tuple[float, float]:
+        """(damage length along the side, vertical extent) of the cut at depth δ [m]."""
+        hit = (self.phi >= self.phi.max() - delta) & self.s.described
+        if not hit.any():
+            return 0.0, 0.0
+        y, z = self.s.y[hit], self.s.z[hit]
+        return float((y.max() - y.min()) / math.sin(self.beta)), float(z.max() - z.min())
+
+
+@functools.lru_cache(maxsize=256)
+def force_law(ship, angle_deg: float) -> ForceLaw:
+    tab, s = front_table(ship), _sample(ship)
+    beta = math.radians(angle_deg)
+    phi = _phi(s, tab.x_ref, beta)
+    d = phi.max() - phi
+    undesc = d[~s.described]
+    return ForceLaw(depths=np.sort(d[s.described]), weight=s.cell / math.sin(beta),
+                    described_depth=float(undesc.min()) if len(undesc) else math.inf, s=s, phi=phi, beta=beta)
+
+
+def stiffness(ship, angle_deg: float) -> float:
+    """Largest slope dA/dδ [m] of the cut area over the described depth (times σ_c: the stiffest the
+    contact gets), from a secant over 2 % of the described depth."""
+    law = force_law(ship, angle_deg)
+    top = min(law.described_depth, float(law.depths[-1]))
+    d = np.linspace(0.0, top, 51)
+    a = law.area(d)
+    return float(max(np.max(np.diff(a) / np.diff(d)), a[-1] / max(top, 1e-12)))
+
+
+def glancing_angle(ship) -> float:
+    """Smallest β [deg] (and 180° − β the largest) at which the first contact is on the described bow."""
+    if ship.bow.shape == "paraboloid":
+        return ship.bow.glancing_angle
+    lo, hi = 0.5, 90.0
+    if first_contact(ship, lo)[3] is False:
+        return lo
+    for _ in range(30):
+        mid = 0.5 * (lo + hi)
+        if first_contact(ship, mid)[3]:
+            lo = mid
+        else:
+            hi = mid
+    return hi
+
+
+# ----------------------------------------------------------------------------- packing
+def table_rows(tab: FrontTable) -> np.ndarray:
+    """The flat float64 block the kernel reads (layout BT_*): header, cell coefficients, node F, node M,
+    the cells' lower bounds of F."""
+    from .kernels import layout as L
+
+    head = np.zeros(L.BT_HEAD)
+    head[L.BT_NY], head[L.BT_NZ] = tab.ny, tab.nz
+    head[L.BT_HY], head[L.BT_Z0], head[L.BT_HZ] = tab.hy, tab.z0, tab.hz
+    head[L.BT_XREF] = tab.x_ref
+    head[L.BT_SLOPE] = tab.slope_max
+    return np.concatenate([head, tab.coefficients.ravel(), tab.F.ravel(), tab.M.ravel(), tab.cell_min.ravel()])
