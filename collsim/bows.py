@@ -11,8 +11,9 @@ ahead is never reached by the flat side and is not described.
 
 - ``paraboloid``: F = (x_ref − x_tip) + c[(y/a)² + ((z − z_tip)/b)²] in closed form in the kernel.
 - ``bulb_and_stem``: F = min(F_bulb, F_hull), the union of the paraboloid bulb and the hull above
-  and behind it.  The hull's stem line is raked: x_stem(z) = x_s + max(z − z_s, 0)·tan(rake), below
-  the stem foot z_s it stands vertically behind the bulb; its waterlines leave the stem at the
+  and behind it.  The hull's stem line is raked: x_stem(z) = x_s + (z − z_s)·tan(rake) above the
+  stem foot z_s, below it the forefoot stands vertically behind the bulb, the knuckle between them
+  rounded, x_stem = x_s + tan(rake)·ℓ·ln(1 + e^{(z − z_s)/ℓ}) with ℓ 5 % of the stem's height; its waterlines leave the stem at the
   entrance half-angle α, rounded at the stem: half-breadth y at the axial distance h behind the stem
   with h(y) = (sqrt(y² + ρ²) − ρ)/tan α (a hyperbola: radius of curvature ρ·tan α at the stem,
   asymptotically the wedge y = h·tan α), described out to the ship's half-breadth.  The bulb is
@@ -42,8 +43,12 @@ import numpy as np
 
 #: bicubic Hermite basis: p(t, u) = [1 t t² t³]·A·K·Aᵀ·[1 u u² u³]ᵀ
 _A = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [-3.0, 3.0, -2.0, -1.0], [2.0, -2.0, 1.0, 1.0]])
-#: fine sampling of the front for the force law, per direction
-FORCE_LAW_SAMPLES = 481
+#: sample cells of the front for the force law and the first contact, per direction
+FORCE_LAW_SAMPLES = 401
+#: the knuckle where the raked stem leaves the vertical forefoot is rounded over this fraction of the
+#: stem's height (x_stem = x_s + tan(rake)·ℓ·ln(1 + e^{(z − z_s)/ℓ}): within 1 % of the sharp line a
+#: few ℓ away from the foot)
+KNUCKLE_FRACTION = 0.05
 #: default stem radius as a fraction of the ship's breadth (an estimate: bar and plate stems of
 #: 80–150 m ships are rounded with some 0.2–0.5 m)
 STEM_RADIUS_FRACTION = 0.02
@@ -191,13 +196,19 @@ def bulb_and_stem_closed_form(ship):
     half = 0.5 * ship.breadth
     h_end = (math.hypot(half, rho) - rho) / ta
     z_deck = ship.z_body(ship.depth)
-    x_ref = max(xt, xs + max(z_deck - zs, 0.0) * tr)
+    knuckle = KNUCKLE_FRACTION * max(z_deck - zs, 1e-3)
+
+    def x_stem(z):
+        t = (np.asarray(z, float) - zs) / knuckle
+        return xs + tr * knuckle * np.logaddexp(0.0, t)            # ℓ·ln(1 + e^{(z − z_s)/ℓ})
+
+    x_ref = max(xt, float(x_stem(z_deck)))
 
     def F_M(y, z):
         y, z = np.asarray(y, float), np.asarray(z, float)
         fb = (x_ref - xt) + c * ((y / a) ** 2 + ((z - zt) / b) ** 2)
         h = (np.sqrt(y * y + rho * rho) - rho) / ta
-        fh = x_ref - (xs + np.maximum(z - zs, 0.0) * tr) + h
+        fh = x_ref - x_stem(z) + h
         bulb = fb < fh
         return np.where(bulb, fb, fh), np.where(bulb, (x_ref - xt + blen) - fb, h_end - h)
 
@@ -211,7 +222,12 @@ def _bulb_and_stem_table(ship) -> FrontTable:
     rho = bow.stem_radius if bow.stem_radius is not None else STEM_RADIUS_FRACTION * ship.breadth
     y_max = 1.05 * max(0.5 * ship.breadth, bow.a * rr)
     z_lo, z_hi = ship.z_body(0.0), ship.z_body(ship.depth)
-    ny, nz = _node_counts(y_max, z_hi - z_lo, min(bow.a * rr / 8, max(rho, y_max / 48)), bow.b * rr / 8)
+    ta = (math.tan(math.radians(bow.entrance_angle)) if bow.entrance_angle is not None else
+          (math.hypot(bow.stem_half_breadth[1], rho) - rho) / bow.stem_half_breadth[0])
+    knuckle = KNUCKLE_FRACTION * max(ship.depth - bow.stem_foot[1], 1e-3)
+    # nodes resolve the bulb (8 across its half-width and half-height), the stem's nose (radius of
+    # curvature ρ·tan α) and the knuckle
+    ny, nz = _node_counts(y_max, z_hi - z_lo, min(bow.a * rr / 8, 0.5 * rho * ta), min(bow.b * rr / 8, knuckle))
     y = np.linspace(0.0, y_max, ny)
     z = np.linspace(z_lo, z_hi, nz)
     F, M = F_M(y[None, :], z[:, None])
@@ -242,7 +258,7 @@ def _waterline_table(ship) -> FrontTable:
     wls = ship.bow.waterlines
     lines = [visible_offsets(w.offsets) for w in wls]
     x_ref = max(x[0] for x, _ in lines)
-    y_max = 1.02 * max(y[-1] for _, y in lines)
+    y_max = 1.25 * max(y[-1] for _, y in lines)       # beyond the widest offset: extrapolated, not described
     zk = np.array([ship.z_body(w.z) for w in wls])
     n_off = max(len(x) for x, _ in lines)
     ny, nz = _node_counts(y_max, zk[-1] - zk[0], y_max / max(4 * n_off, 24), (zk[-1] - zk[0]) / max(4 * len(zk), 24))
@@ -281,25 +297,28 @@ def front_table(ship) -> FrontTable:
 # ----------------------------------------------------------------------------- the force law
 @dataclass(frozen=True)
 class Sample:
-    """The front sampled finely over its (y, z) domain: points, F and the described mask."""
+    """The front sampled at the centres of a regular grid of cells over its (y, z) domain."""
 
-    y: np.ndarray
+    y: np.ndarray          # (nz, ny) cell centres
     z: np.ndarray
     F: np.ndarray
+    Fy: np.ndarray
+    Fz: np.ndarray
     described: np.ndarray
-    cell: float            # area of one sample cell in the (y, z) plane [m²]
+    hy: float
+    hz: float
 
 
 @functools.lru_cache(maxsize=64)
 def _sample(ship) -> Sample:
     tab = front_table(ship)
     n = FORCE_LAW_SAMPLES
-    ys = np.linspace(-tab.y_max, tab.y_max, n)
-    zs = np.linspace(tab.z0, tab.z_max, n)
-    hy, hz = ys[1] - ys[0], zs[1] - zs[0]
+    hy, hz = 2.0 * tab.y_max / n, (tab.z_max - tab.z0) / n
+    ys = -tab.y_max + hy * (np.arange(n) + 0.5)
+    zs = tab.z0 + hz * (np.arange(n) + 0.5)
     Y, Z = np.meshgrid(ys, zs)
-    F = tab.evaluate(Y, Z)[0]
-    return Sample(y=Y.ravel(), z=Z.ravel(), F=F.ravel(), described=tab.margin(Y, Z).ravel() >= 0.0, cell=hy * hz)
+    F, Fy, Fz, *_ = tab.evaluate(Y, Z)
+    return Sample(y=Y, z=Z, F=F, Fy=Fy, Fz=Fz, described=tab.margin(Y, Z) >= 0.0, hy=hy, hz=hz)
 
 
 def _phi(s: Sample, x_ref: float, beta: float) -> np.ndarray:
@@ -312,89 +331,143 @@ def first_contact(ship, angle_deg: float) -> tuple[float, float, float, bool]:
     whether that point is beyond the described bow (the case would be ``glancing_angle``)."""
     tab, s = front_table(ship), _sample(ship)
     beta = math.radians(angle_deg)
-    phi = _phi(s, tab.x_ref, beta)
-    k = int(np.argmax(phi))
-    y, z = s.y[k], s.z[k]
+    y, z, _ = _best_point(tab, s, beta)
     # refine on the smooth surface: maximise sin β (x_ref − F) − cos β y (Newton, few steps)
     sb, cb = math.sin(beta), math.cos(beta)
     for _ in range(6):
         F, Fy, Fz, Fyy, Fyz, Fzz = (float(v) for v in tab.evaluate(y, z))
         g = np.array([-sb * Fy - cb, -sb * Fz])
         H = -sb * np.array([[Fyy, Fyz], [Fyz, Fzz]])
-        try:
-            step = -np.linalg.solve(H, g)
-        except np.linalg.LinAlgError:
+        if np.linalg.det(H) <= 0 or H[0, 0] >= 0:
             break
-        if not np.all(np.isfinite(step)) or np.hypot(*step) > 2 * max(tab.hy, tab.hz) or np.linalg.det(H) <= 0:
+        step = -np.linalg.solve(H, g)
+        if not np.all(np.isfinite(step)) or np.hypot(*step) > 2 * max(s.hy, s.hz):
             break
         y, z = float(np.clip(y + step[0], -tab.y_max, tab.y_max)), float(np.clip(z + step[1], tab.z0, tab.z_max))
     F = float(tab.evaluate(y, z)[0])
+    y0, z0, phi0 = _best_point(tab, s, beta)
+    if math.sin(beta) * (tab.x_ref - F) - math.cos(beta) * y < phi0:      # the refinement left the top
+        y, z = y0, z0
+        F = float(tab.evaluate(y, z)[0])
     return tab.x_ref - F, y, z, bool(tab.margin(y, z) < 0.0)
+
+
+def _best_point(tab: FrontTable, s: Sample, beta: float) -> tuple[float, float, float]:
+    """(y, z, φ) of the deepest of the sample centres and the table's nodes (which include the
+    domain's edges, where a raked stem's top or a bulb's lowest line may lie foremost)."""
+    phi = _phi(s, tab.x_ref, beta)
+    k = np.unravel_index(int(np.argmax(phi)), phi.shape)
+    best = (float(s.y[k]), float(s.z[k]), float(phi[k]))
+    yn = np.arange(tab.ny) * tab.hy
+    zn = tab.z0 + np.arange(tab.nz) * tab.hz
+    for sgn in (1.0, -1.0):
+        pn = math.sin(beta) * (tab.x_ref - tab.F) - math.cos(beta) * sgn * yn[None, :]
+        i, j = np.unravel_index(int(np.argmax(pn)), pn.shape)
+        if pn[i, j] > best[2]:
+            best = (sgn * float(yn[j]), float(zn[i]), float(pn[i, j]))
+    return best
+
+
+def _ramp_integral(x, width):
+    """∫ clamp(½ + x/width, 0, 1) dx from −∞: 0, (x + w/2)²/(2w), then x."""
+    return np.where(x <= -0.5 * width, 0.0, np.where(x >= 0.5 * width, x, (x + 0.5 * width) ** 2 / (2 * width)))
 
 
 @dataclass(frozen=True)
 class ForceLaw:
     """σ_c-free force law of a bow pressed into a side at angle β along the side's normal (A frame at
-    t = 0, no rotation): at normal depth δ the cut of the side plane through the bow has the area
-    A(δ) (on the side plane), so the normal force is σ_c·A(δ) and the work σ_c·W(δ), W = ∫A dδ."""
+    t = 0, no rotation): at normal depth δ below the first contact the side plane's cut through the
+    described bow has the area A(δ) (on the side plane), so the normal force is σ_c·A(δ) and the work
+    σ_c·W(δ), W = ∫A dδ.  Each sample cell counts with the part of it that is deeper than δ (its depth
+    taken linear over the cell, as the contact integrator's coverage), so A and W are smooth in δ."""
 
-    depths: np.ndarray      # sorted normal depths below the first contact of the sample cells [m]
+    depth: np.ndarray       # depth of each described sample cell's centre below the first contact [m]
+    spread: np.ndarray      # the depth range over that cell [m]
     weight: float           # side-plane area of one sample cell [m²]
     described_depth: float  # the depth at which the cut first reaches an undescribed part [m]
-    s: Sample
-    phi: np.ndarray
+    rows: tuple             # (depth over all cells (nz, ny), described mask, y, z, h_y) for the extents
     beta: float
 
     def area(self, delta):
-        return self.weight * np.searchsorted(self.depths, delta, side="right")
+        x = np.asarray(delta, float)[..., None] - self.depth
+        return self.weight * np.clip(0.5 + x / self.spread, 0.0, 1.0).sum(axis=-1)
 
     def work(self, delta):
-        delta = np.asarray(delta, float)
-        n = np.searchsorted(self.depths, delta, side="right")
-        csum = np.concatenate([[0.0], np.cumsum(self.depths)])
-        return self.weight * (n * delta - csum[n])
+        x = np.asarray(delta, float)[..., None] - self.depth
+        return self.weight * _ramp_integral(x, self.spread).sum(axis=-1)
 
     def depth_for(self, work: float) -> float:
-        """δ with W(δ) = work (the decoupled penetration for the normal energy / σ_c)."""
+        """δ with W(δ) = work (the decoupled penetration for the normal energy / σ_c), by bisection."""
         if work <= 0.0:
             return 0.0
-        csum = np.cumsum(self.depths)
-        n = np.arange(1, len(self.depths) + 1)
-        w_at = self.weight * (n * self.depths - csum)           # W at each sample depth
-        k = int(np.searchsorted(w_at, work))
-        if k >= len(self.depths):
-            k = len(self.depths)
-            return float((work / self.weight + csum[-1]) / k)
-        return float((work / self.weight + (csum[k - 1] if k else 0.0)) / max(k, 1))
+        lo, hi = 0.0, max(float(self.depth.max()), 1e-9)
+        while self.work(hi) < work:
+            hi *= 2.0
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if self.work(mid) < work else (lo, mid)
+        return 0.5 * (lo + hi)
 
     def extent(self, delta: float) -> tuple[float, float]:
-        """(damage length along the side, vertical extent) of the cut at depth δ [m]."""
-        hit = (self.phi >= self.phi.max() - delta) & self.s.described
-        if not hit.any():
+        """(damage length along the side, vertical extent) of the cut at depth δ [m]: the outermost
+        crossings of the depth δ along the rows and columns of the sample, interpolated linearly
+        between the last cell inside and the first outside."""
+        d, desc, y, z, hy = self.rows
+        inside = (d <= delta) & desc
+        if not inside.any():
             return 0.0, 0.0
-        y, z = self.s.y[hit], self.s.z[hit]
-        return float((y.max() - y.min()) / math.sin(self.beta)), float(z.max() - z.min())
+        hz = float(z[1, 0] - z[0, 0])
+
+        def edges(axis, coord, h):
+            lo, hi = math.inf, -math.inf
+            for shift in (-1, 1):                   # neighbour towards lower / higher coordinate
+                nb = np.roll(d, -shift, axis=axis)
+                nb_in = np.roll(inside, -shift, axis=axis)
+                border = np.zeros_like(inside)
+                if axis == 0:
+                    border[(0 if shift < 0 else -1), :] = True
+                else:
+                    border[:, (0 if shift < 0 else -1)] = True
+                edge = inside & ~nb_in & ~border
+                frac = np.clip((delta - d[edge]) / np.maximum(nb[edge] - d[edge], 1e-300), 0.0, 1.0)
+                pos = np.concatenate([coord[edge] + shift * h * frac, coord[inside & border] + shift * 0.5 * h])
+                if pos.size:
+                    lo, hi = min(lo, float(pos.min())), max(hi, float(pos.max()))
+            return lo, hi
+
+        ylo, yhi = edges(1, y, hy)
+        zlo, zhi = edges(0, z, hz)
+        return (yhi - ylo) / math.sin(self.beta), zhi - zlo
 
 
-@functools.lru_cache(maxsize=256)
+@functools.lru_cache(maxsize=512)
 def force_law(ship, angle_deg: float) -> ForceLaw:
     tab, s = front_table(ship), _sample(ship)
     beta = math.radians(angle_deg)
+    sb, cb = math.sin(beta), math.cos(beta)
     phi = _phi(s, tab.x_ref, beta)
-    d = phi.max() - phi
+    fx, fy, _, _ = first_contact(ship, angle_deg)
+    d = (sb * fx - cb * fy) - phi                           # below the true first contact, not a sample's
+    spread = np.abs(-sb * s.Fy - cb) * s.hy + np.abs(sb * s.Fz) * s.hz
     undesc = d[~s.described]
-    return ForceLaw(depths=np.sort(d[s.described]), weight=s.cell / math.sin(beta),
-                    described_depth=float(undesc.min()) if len(undesc) else math.inf, s=s, phi=phi, beta=beta)
+    return ForceLaw(depth=d[s.described], spread=np.maximum(spread[s.described], 1e-12),
+                    weight=s.hy * s.hz / sb, described_depth=float(undesc.min()) if len(undesc) else math.inf,
+                    rows=(d, s.described, s.y, s.z, s.hy), beta=beta)
 
 
 def stiffness(ship, angle_deg: float) -> float:
     """Largest slope dA/dδ [m] of the cut area over the described depth (times σ_c: the stiffest the
-    contact gets), from a secant over 2 % of the described depth."""
+    contact gets), from secants over 2 % of the described depth."""
     law = force_law(ship, angle_deg)
-    top = min(law.described_depth, float(law.depths[-1]))
-    d = np.linspace(0.0, top, 51)
-    a = law.area(d)
-    return float(max(np.max(np.diff(a) / np.diff(d)), a[-1] / max(top, 1e-12)))
+    top = min(law.described_depth, float(law.depth.max()))
+    if top <= 1e-6 * float(law.depth.max()):          # glancing: the first contact is not described
+        top = float(law.depth.max())
+    dd = np.linspace(0.0, top, 51)
+    a = law.area(dd)
+    k = float(max(np.max(np.diff(a) / np.diff(dd)), a[-1] / max(top, 1e-12)))
+    if not k > 0.0 and angle_deg != 90.0:      # nothing described in reach (glancing): not integrated
+        return stiffness(ship, 90.0)
+    return k
 
 
 def glancing_angle(ship) -> float:

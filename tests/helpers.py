@@ -41,12 +41,12 @@ def scenario(**overrides):
     return scenario_from_dict(d)
 
 
-def paraboloid_waterlines(bow: dict, n_waterlines: int = 15, n_offsets: int = 12) -> dict:
+def paraboloid_waterlines(bow: dict, n_waterlines: int = 15, n_offsets: int = 12, depth: float = 1.0) -> dict:
     """The paraboloid bow table ``bow`` (a scenario dict's [striking.bow]) as a ``waterlines`` bow: its
-    lines plan, waterlines equally spaced strictly inside the bulb's height at its usable length,
-    each with offsets from its stem to the usable length, equally spaced in half-breadth."""
-    a, b, c, blen = bow["a"], bow["b"], bow["c"], bow["length"]
-    (xt, zt), rr = bow["tip"], math.sqrt(bow["length"] / bow["c"])
+    lines plan, waterlines equally spaced strictly inside the bulb's height at ``depth`` × its usable
+    length, each with offsets from its stem to that depth, equally spaced in half-breadth."""
+    a, b, c, blen = bow["a"], bow["b"], bow["c"], bow["length"] * depth
+    (xt, zt), rr = bow["tip"], math.sqrt(blen / c)
     wls = []
     for k in range(n_waterlines):
         zeta = rr * (-1.0 + (2 * k + 1) / n_waterlines)
@@ -143,3 +143,36 @@ def heave_added_mass_infinite(sec, rho: float) -> float:
     """The Lewis section's exact infinite-frequency heave added mass, a33(∞) = (ρπ/2)·M²·[(1 + a1)² + 3a3²]
     per unit length [kg/m] (the double-body problem): the oracle of the 2-D panel method."""
     return 0.5 * rho * math.pi * sec.M ** 2 * ((1.0 + sec.a1) ** 2 + 3.0 * sec.a3 ** 2)
+
+
+def to_toml(d: dict) -> str:
+    """A scenario mapping written back as TOML (tables, arrays of tables, numbers, strings, lists)."""
+    def val(v):
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, str):
+            return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+        if isinstance(v, (list, tuple)):
+            return "[" + ", ".join(val(x) for x in v) + "]"
+        return repr(v)
+
+    lines: list[str] = []
+
+    def table(prefix, t):
+        subs = []
+        for k, v in t.items():
+            if isinstance(v, dict):
+                subs.append((k, v, False))
+            elif isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
+                subs.append((k, v, True))
+            else:
+                lines.append(f"{k} = {val(v)}")
+        for k, v, many in subs:
+            name = f"{prefix}.{k}" if prefix else k
+            for item in (v if many else [v]):
+                lines.append("")
+                lines.append(f"[[{name}]]" if many else f"[{name}]")
+                table(name, item)
+
+    table("", d)
+    return "\n".join(lines) + "\n"

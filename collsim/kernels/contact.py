@@ -69,8 +69,8 @@ import math
 
 from ._jit import jit
 from .complementary import mode_shape
-from .fronts import face_point_table, table_deepest, table_footprint
-from .layout import (BOW_TABLE, BT_XREF, CS_DOFF, CS_PEN, SH_BOW_SHAPE, SH_BOW_TAB, N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
+from .fronts import edge_fraction, face_point_table, table_deepest, table_footprint
+from .layout import (BOW_TABLE, BT_XREF, CS_BEYOND, CS_DOFF, CS_PEN, SH_BOW_SHAPE, SH_BOW_TAB, N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
                      CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VISITED,
                      CD_VN, CP_DT, CP_MU, CP_SIGMA, CP_SPEED, CP_SPRINGBACK, CS_ACTIVE, CS_ALPHA, CS_CF, CS_CM,
                      CS_COSA, CS_D0, CS_DA, CS_DEPTH_O, CS_DN, CS_E1, CS_E2, CS_F, CS_FF, CS_FM, CS_M, CS_NA,
@@ -405,8 +405,9 @@ NO_ELEMENT = (False, False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.
 @jit(inline="always")
 def front_point(fr, bw, uc, wc):
     """Where column (u, w) meets the bow's front, for either shape: (found, s, G·d, qx, qy, qz − z_t,
-    G_y, G_z, h_yy, h_yz, h_zz, dᵀHd, margin), G = (1, G_y, G_z) the gradient of the front's
-    g = x − x_ref + F(y, z) and H its (y, z) Hessian; margin < 0 beyond the described bow."""
+    G_y, G_z, h_yy, h_yz, h_zz, dᵀHd, margin, edge), G = (1, G_y, G_z) the gradient of the front's
+    g = x − x_ref + F(y, z) and H its (y, z) Hessian; margin < 0 beyond the described bow; edge the
+    part of the element within a table's domain (:func:`collsim.kernels.fronts.edge_fraction`)."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
      gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
@@ -415,10 +416,11 @@ def front_point(fr, bw, uc, wc):
         found, s, gd, qy, qz, Fy, Fz, Fyy, Fyz, Fzz, margin = face_point_table(
             bw, tab, X0 - bw[tab + BT_XREF], q0y + uc * e11 + wc * e21, q0z + uc * e12 + wc * e22, da0, da1, da2)
         gss = Fyy * da1 * da1 + 2.0 * Fyz * da1 * da2 + Fzz * da2 * da2
-        return found, s, gd, X0 + s * da0, qy, qz - zt, Fy, Fz, Fyy, Fyz, Fzz, gss, margin
+        edge = edge_fraction(bw, tab, qz, abs(e12) * du + abs(e22) * dw)
+        return found, s, gd, X0 + s * da0, qy, qz - zt, Fy, Fz, Fyy, Fyz, Fzz, gss, margin, edge
     found, s, sq, qx, qy, qzr = face_point(fr, uc, wc)
     return (found, s, sq, qx, qy, qzr, 2.0 * c * qy * ia2, 2.0 * c * qzr * ib2, h11, 0.0, h22, 2.0 * alpha,
-            blen - (xt - qx))
+            blen - (xt - qx), 1.0)
 
 
 @jit(inline="always")
@@ -426,19 +428,24 @@ def column_element(i, j, fr, bw):
     """The element of column (i, j): where the bow's front meets the column and how much of the cell
     lies below the side plane.  Returns (found, depth, cov, s, sq, qx, qy, qz − z_t, pz, s_u, s_w,
     s_uu, s_ww, G_y, G_z, h_yy, h_yz, h_zz); ``found`` is False without a face on the described bow
-    between keel and deck."""
+    between keel and deck, and then cov is −1 if the front beyond the described bow is in the side."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
      gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
     uc = u0 + (i + 0.5) * du
     wc = w0 + (j + 0.5) * dw
-    found, s, sq, qx, qy, qzr, Gy, Gz, hyy, hyz, hzz, gss, margin = front_point(fr, bw, uc, wc)
+    found, s, sq, qx, qy, qzr, Gy, Gz, hyy, hyz, hzz, gss, margin, edge = front_point(fr, bw, uc, wc)
     pz = goz + uc * ge1z + wc * ge2z + s * gd0z
-    if not found or margin < 0.0 or pz < z_keel or pz > z_deck:
-        # no face, beyond the described bow (flagged as overrun), or above the deck / below the keel
-        return False, 0.0, 0.0, s, sq, qx, qy, qzr, pz, 0.0, 0.0, 0.0, 0.0, Gy, Gz, hyy, hyz, hzz
     depth = depth_o + uc * ne1 + wc * ne2 + s * cosa
+    if not found or margin < 0.0 or edge <= 0.0 or pz < z_keel or pz > z_deck:
+        # no face, beyond the described bow (flagged as overrun: depth returned, cov −1), or above
+        # the deck / below the keel
+        beyond = found and margin < 0.0 and edge > 0.0 and z_keel <= pz <= z_deck and depth > 0.0
+        return (False, depth, -1.0 if beyond else 0.0, s, sq, qx, qy, qzr, pz, 0.0, 0.0, 0.0, 0.0, Gy, Gz, hyy,
+                hyz, hzz)
     cov, su, sw, suu, sww = coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss)
+    if edge < 1.0:
+        cov *= edge
     return True, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz
 
 
@@ -542,12 +549,15 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs):
     cFx = cFy = cFz = cMx = cMy = cMz = 0.0
     nsum = 0.0
     active = 0
+    beyond = 0
     xmin, xmax, zmin, zmax = math.inf, -math.inf, math.inf, -math.inf
     for i in range(i0, i1):
         for j in range(j0, j1):
             (found, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz,
              hzz) = column_element(i, j, fr, bw)
             if not found:
+                if cov < 0.0:
+                    beyond += 1
                 continue
             dold = grid[i, j]
             if update and depth > dold:
@@ -578,6 +588,7 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs):
     _put3(cs, CS_CM, cMx, cMy, cMz)
     cs[CS_NSUM] = nsum
     cs[CS_ACTIVE] = active
+    cs[CS_BEYOND] = beyond
     cs[CS_XMIN] = xmin
     cs[CS_XMAX] = xmax
     cs[CS_ZMIN] = zmin
@@ -623,6 +634,8 @@ def contact_eval(y, case, ws, update):
     if i1 > i0 and j1 > j0:
         visited = (i1 - i0) * (j1 - j0)
         integrate_footprint(i0, i1, j0, j1, grid, update, vreg, load_frame(sa, sb, cp, gg, cs), bw, cs)
+        if sa[SH_BOW_SHAPE] == BOW_TABLE and cs[CS_BEYOND] > 0.0:
+            overrun = True
     write_contact(sa, sb, gg, Rs[R_BA], cs, held, diag, grid_out, visited, overrun)
 
 

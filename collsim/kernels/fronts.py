@@ -103,7 +103,8 @@ def table_inside(bw, o, Y, Z):
 def face_point_table(bw, o, X0, Y0, Z0, da0, da1, da2):
     """Where the column q(s) = (x_ref + X0, Y0, Z0) + s·d meets the front (A frame, d = (da0, da1,
     da2)): Newton on g(s) = X0 + s·d_x + F(Y0 + s·d_y, Z0 + s·d_z).  Returns (found, s, G·d, q_y,
-    q_z, F_y, F_z, F_yy, F_yz, F_zz, margin); not found outside the domain or without a root."""
+    q_z, F_y, F_z, F_yy, F_yz, F_zz, margin); not found without a root (the caller weighs the
+    cells at the domain's edges, :func:`edge_fraction`)."""
     hy = bw[o + BT_HY]
     tol = 1e-10 * (hy + bw[o + BT_HZ])
     F, Fy, Fz, Fyy, Fyz, Fzz = table_eval(bw, o, Y0, Z0)
@@ -122,9 +123,22 @@ def face_point_table(bw, o, X0, Y0, Z0, da0, da1, da2):
             break
     Y = Y0 + s * da1
     Z = Z0 + s * da2
-    if not table_inside(bw, o, Y, Z):
-        return False, s, gd, Y, Z, Fy, Fz, Fyy, Fyz, Fzz, -1.0
+    if abs(Y) > (bw[o + BT_NY] - 1.0) * bw[o + BT_HY]:       # wider than the table: the hull goes on,
+        return True, s, gd, Y, Z, Fy, Fz, Fyy, Fyz, Fzz, -1.0  # not described
     return True, s, gd, Y, Z, Fy, Fz, Fyy, Fyz, Fzz, table_margin(bw, o, Y, Z)
+
+
+@jit(inline="always")
+def edge_fraction(bw, o, Z, dZ):
+    """Part of an element (its face point at height Z, spanning dZ over the cell) within the table's
+    heights: the bow ends at its deck and at its lowest line, and an element across that edge
+    carries its inside part only (linear over the cell, like the coverage of the side plane).
+    Beyond the table's width the hull goes on undescribed (:func:`face_point_table`)."""
+    z0 = bw[o + BT_Z0]
+    z1 = z0 + (bw[o + BT_NZ] - 1.0) * bw[o + BT_HZ]
+    if dZ > 0.0:
+        return min(max(0.5 + (z1 - Z) / dZ, 0.0), 1.0) * min(max(0.5 + (Z - z0) / dZ, 0.0), 1.0)
+    return 1.0 if z0 <= Z <= z1 else 0.0
 
 
 @jit

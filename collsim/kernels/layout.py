@@ -278,6 +278,7 @@ CS_ZMAX = _s.take()
 CS_DN = _s.take(6)          # scratch of the point mobility (friction_vreg)
 CS_DOFF = _s.take()         # depth offset: depth(q) = N_A·q + CS_DOFF [m]
 CS_PEN = _s.take()          # table bows: depth of the deepest front point below the side plane [m]
+CS_BEYOND = _s.take()       # table bows: columns whose front beyond the described bow is in the side
 N_CS = _s.n
 
 # ---------------------------------------------------------------- rotation scratch (Rs[k], 3×3 each)
