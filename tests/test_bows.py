@@ -286,8 +286,9 @@ def test_the_bow_overruns_only_beyond_the_described_front():
 
 @pytest.mark.slow
 def test_the_full_scale_speed_sweep_ends_ok_for_every_case(tmp_path):
-    """The shipped sweep over 1–8 m/s (and angles) with the bulb-and-stem bow: every case ok, the
-    penetration growing with the speed, the stem's contact reaching the bow's deck at high speed."""
+    """The shipped sweep over 1–8 m/s (and angles) with the bulb-and-stem bow: every case ok (a bulb
+    alone would overrun), the penetration growing with the speed, the stem's contact reaching the
+    bow's deck at high speed."""
     res = CliRunner().invoke(main, ["sweep", str(SCENARIOS / "sweep_full_scale_speed.toml"), "--out",
                                     str(tmp_path / "s"), "--quiet"])
     assert res.exit_code == 0, res.output
@@ -297,7 +298,15 @@ def test_the_full_scale_speed_sweep_ends_ok_for_every_case(tmp_path):
     assert np.all(np.diff(perp.max_penetration) > 0)
     scn = collsim.load_scenario(STEM)
     deck_above_b_keel = scn.striking.depth - scn.striking.draught + scn.struck.draught
-    assert perp.damage_z_max.iloc[-1] == pytest.approx(deck_above_b_keel, abs=0.05)
+    # the bulb alone, usable to the 3.5 m it protrudes ahead of the stem, has no answer at 6 m/s
+    d = stem_dict(**{"striking.bow.shape": "paraboloid", "striking.bow.length": 3.5, "striking.bow.stem_foot": None,
+                     "striking.bow.stem_rake": None, "striking.bow.entrance_angle": None})
+    for v, status in ((4.0, "ok"), (6.0, "bow_overrun")):
+        d["collision"]["speed"] = v
+        assert collsim.simulate(scenario_from_dict(d), timeseries=False).status == status
+    # reaching the bow's deck (the raked stem pushes B's side down and the bow up by some centimetres)
+    assert perp.damage_z_max.iloc[-1] == pytest.approx(deck_above_b_keel, abs=0.15)
+    assert perp.damage_z_max.iloc[0] < deck_above_b_keel - 3.0           # at 1 m/s only the bulb and the stem's foot
 
 
 # ----------------------------------------------------------------------------- validation

@@ -69,7 +69,7 @@ import math
 
 from ._jit import jit
 from .complementary import mode_shape
-from .fronts import edge_fraction, face_point_table, table_deepest, table_footprint
+from .fronts import edge_fraction, face_point_table, table_deepest, table_footprint, table_heights
 from .layout import (BOW_TABLE, BT_XREF, CS_BEYOND, CS_DOFF, CS_PEN, SH_BOW_SHAPE, SH_BOW_TAB, N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
                      CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VISITED,
                      CD_VN, CP_DT, CP_MU, CP_SIGMA, CP_SPEED, CP_SPRINGBACK, CS_ACTIVE, CS_ALPHA, CS_CF, CS_CM,
@@ -399,15 +399,17 @@ def friction(fr, vreg, m_crush, m_el, smag, vx, vy, vz, vn, inx, iny, inz):
 
 #: what column_traction returns for a column without a loaded element
 NO_ELEMENT = (False, False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, math.inf, -math.inf,
-              math.inf, -math.inf, 0.0)
+              math.inf, -math.inf, 0.0, 0.0)
 
 
 @jit(inline="always")
 def front_point(fr, bw, uc, wc):
     """Where column (u, w) meets the bow's front, for either shape: (found, s, G·d, qx, qy, qz − z_t,
-    G_y, G_z, h_yy, h_yz, h_zz, dᵀHd, margin, edge), G = (1, G_y, G_z) the gradient of the front's
-    g = x − x_ref + F(y, z) and H its (y, z) Hessian; margin < 0 beyond the described bow; edge the
-    part of the element within a table's domain (:func:`collsim.kernels.fronts.edge_fraction`)."""
+    G_y, G_z, h_yy, h_yz, h_zz, dᵀHd, margin, edge, dz_lo, dz_hi), G = (1, G_y, G_z) the gradient of
+    the front's g = x − x_ref + F(y, z) and H its (y, z) Hessian; margin < 0 beyond the described
+    bow; edge the part of the element within a table's heights
+    (:func:`collsim.kernels.fronts.edge_fraction`), dz_lo, dz_hi how far below and above the face
+    point those heights end (±inf for the paraboloid)."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
      gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
@@ -417,24 +419,25 @@ def front_point(fr, bw, uc, wc):
             bw, tab, X0 - bw[tab + BT_XREF], q0y + uc * e11 + wc * e21, q0z + uc * e12 + wc * e22, da0, da1, da2)
         gss = Fyy * da1 * da1 + 2.0 * Fyz * da1 * da2 + Fzz * da2 * da2
         edge = edge_fraction(bw, tab, qz, abs(e12) * du + abs(e22) * dw)
-        return found, s, gd, X0 + s * da0, qy, qz - zt, Fy, Fz, Fyy, Fyz, Fzz, gss, margin, edge
+        z0, z1 = table_heights(bw, tab)
+        return found, s, gd, X0 + s * da0, qy, qz - zt, Fy, Fz, Fyy, Fyz, Fzz, gss, margin, edge, z0 - qz, z1 - qz
     found, s, sq, qx, qy, qzr = face_point(fr, uc, wc)
     return (found, s, sq, qx, qy, qzr, 2.0 * c * qy * ia2, 2.0 * c * qzr * ib2, h11, 0.0, h22, 2.0 * alpha,
-            blen - (xt - qx), 1.0)
+            blen - (xt - qx), 1.0, -math.inf, math.inf)
 
 
 @jit(inline="always")
 def column_element(i, j, fr, bw):
     """The element of column (i, j): where the bow's front meets the column and how much of the cell
     lies below the side plane.  Returns (found, depth, cov, s, sq, qx, qy, qz − z_t, pz, s_u, s_w,
-    s_uu, s_ww, G_y, G_z, h_yy, h_yz, h_zz); ``found`` is False without a face on the described bow
+    s_uu, s_ww, G_y, G_z, h_yy, h_yz, h_zz, dz_lo, dz_hi) (the last two: :func:`front_point`); ``found`` is False without a face on the described bow
     between keel and deck, and then cov is −1 if the front beyond the described bow is in the side."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
      gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
     uc = u0 + (i + 0.5) * du
     wc = w0 + (j + 0.5) * dw
-    found, s, sq, qx, qy, qzr, Gy, Gz, hyy, hyz, hzz, gss, margin, edge = front_point(fr, bw, uc, wc)
+    found, s, sq, qx, qy, qzr, Gy, Gz, hyy, hyz, hzz, gss, margin, edge, dz_lo, dz_hi = front_point(fr, bw, uc, wc)
     pz = goz + uc * ge1z + wc * ge2z + s * gd0z
     depth = depth_o + uc * ne1 + wc * ne2 + s * cosa
     if not found or margin < 0.0 or edge <= 0.0 or pz < z_keel or pz > z_deck:
@@ -442,11 +445,11 @@ def column_element(i, j, fr, bw):
         # the deck / below the keel
         beyond = found and margin < 0.0 and edge > 0.0 and z_keel <= pz <= z_deck and depth > 0.0
         return (False, depth, -1.0 if beyond else 0.0, s, sq, qx, qy, qzr, pz, 0.0, 0.0, 0.0, 0.0, Gy, Gz, hyy,
-                hyz, hzz)
+                hyz, hzz, dz_lo, dz_hi)
     cov, su, sw, suu, sww = coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss)
     if edge < 1.0:
         cov *= edge
-    return True, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz
+    return True, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz, dz_lo, dz_hi
 
 
 @jit(inline="always")
@@ -454,7 +457,7 @@ def element_load(i, j, fr, vreg, dold, depth, cov, s, sq, qx, qy, qzr, pz, su, s
     """Tractions on a covered element whose column was crushed to ``dold`` before.  Returns (loaded,
     crushing with damage, N·|S| share, the face point q (3), the element's force (3), its friction part
     (3), its crushing part (3), the extents x_lo, x_hi, z_lo, z_hi (B frame) of its crushed part
-    (:func:`crushed_extent`), the crushing fraction)."""
+    (:func:`crushed_extent`), the crushing fraction, the face point's height above B's keel)."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
      gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
@@ -489,7 +492,7 @@ def element_load(i, j, fr, vreg, dold, depth, cov, s, sq, qx, qy, qzr, pz, su, s
                                             pz + kg_b, ge1x + su * gd0x, ge2x + sw * gd0x, ge1z + su * gd0z,
                                             ge2z + sw * gd0z)
     return (True, damaged, pres * smag, qx, qy, qz, -pres * area + ftx, -pres * Gy * area + fty,
-            -pres * Gz * area + ftz, ftx, fty, ftz, -pc, -pc * Gy, -pc * Gz, xlo, xhi, zlo, zhi, m_crush)
+            -pres * Gz * area + ftz, ftx, fty, ftz, -pc, -pc * Gy, -pc * Gz, xlo, xhi, zlo, zhi, m_crush, pz + kg_b)
 
 
 @jit(inline="always")
@@ -554,7 +557,7 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs):
     for i in range(i0, i1):
         for j in range(j0, j1):
             (found, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz,
-             hzz) = column_element(i, j, fr, bw)
+             hzz, dz_lo, dz_hi) = column_element(i, j, fr, bw)
             if not found:
                 if cov < 0.0:
                     beyond += 1
@@ -565,7 +568,7 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs):
             if cov <= 0.0:
                 continue
             (loaded, damaged, dn, qx, qy, qz, fx, fy, fz, ftx, fty, ftz, cfx, cfy, cfz, xlo, xhi, zlo, zhi,
-             m_crush) = element_load(i, j, fr, vreg, dold, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz,
+             m_crush, pzk) = element_load(i, j, fr, vreg, dold, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz,
                                hyy, hyz, hzz)
             if not loaded:
                 continue
@@ -576,10 +579,11 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs):
             fFx, fFy, fFz, fMx, fMy, fMz = _accumulate(fFx, fFy, fFz, fMx, fMy, fMz, qx, qy, qz, ftx, fty, ftz)
             active += 1
             if damaged:
+                # the crushed part of a cell across the bow's deck or lowest line ends there
                 xmin = min(xmin, xlo)
                 xmax = max(xmax, xhi)
-                zmin = min(zmin, zlo)
-                zmax = max(zmax, zhi)
+                zmin = min(zmin, max(zlo, pzk + dz_lo))
+                zmax = max(zmax, min(zhi, pzk + dz_hi))
     _put3(cs, CS_F, Fx, Fy, Fz)
     _put3(cs, CS_M, Mx, My, Mz)
     _put3(cs, CS_FF, fFx, fFy, fFz)

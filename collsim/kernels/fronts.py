@@ -129,13 +129,19 @@ def face_point_table(bw, o, X0, Y0, Z0, da0, da1, da2):
 
 
 @jit(inline="always")
+def table_heights(bw, o):
+    """The table's lowest and highest body z (the bow's lowest line and its deck)."""
+    z0 = bw[o + BT_Z0]
+    return z0, z0 + (bw[o + BT_NZ] - 1.0) * bw[o + BT_HZ]
+
+
+@jit(inline="always")
 def edge_fraction(bw, o, Z, dZ):
     """Part of an element (its face point at height Z, spanning dZ over the cell) within the table's
     heights: the bow ends at its deck and at its lowest line, and an element across that edge
     carries its inside part only (linear over the cell, like the coverage of the side plane).
     Beyond the table's width the hull goes on undescribed (:func:`face_point_table`)."""
-    z0 = bw[o + BT_Z0]
-    z1 = z0 + (bw[o + BT_NZ] - 1.0) * bw[o + BT_HZ]
+    z0, z1 = table_heights(bw, o)
     if dZ > 0.0:
         return min(max(0.5 + (z1 - Z) / dZ, 0.0), 1.0) * min(max(0.5 + (Z - z0) / dZ, 0.0), 1.0)
     return 1.0 if z0 <= Z <= z1 else 0.0
