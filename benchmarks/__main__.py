@@ -36,6 +36,7 @@ from benchmarks.reference import ReferenceCase  # noqa: E402
 
 BASE = ROOT / "scenarios" / "model_scale_oblique_60.toml"
 WET = ROOT / "scenarios" / "model_scale_wet.toml"
+STEM = ROOT / "scenarios" / "full_scale_cargo_ship_into_product_tanker.toml"
 
 
 def machine() -> dict:
@@ -222,6 +223,35 @@ def main(argv=None) -> int:
         tm = kernel_time(cases(scenario_from_dict(d), ns), cores, reps)
         res["scaling_tanks"][k] = tm / ns
         print(f"{k:>16}{tm / ns * 1e6:12.1f}")
+
+    # --- bow shapes: the same cases on the analytic paraboloid and on its lines plan (a table bow with
+    # the paraboloid's cells), and the full-scale bulb-and-stem bow, cost per case and per step
+    from collsim.model import scenario_from_dict
+    from collsim.model.scenario import read_toml
+    from tests.helpers import paraboloid_waterlines
+
+    d = read_toml(BASE)
+    bow = d["striking"]["bow"]
+    rr = (bow["length"] / bow["c"]) ** 0.5
+    d.setdefault("solver", {})["contact_cell"] = [2 * bow["a"] * rr / 48, 2 * bow["b"] * rr / 48]
+    d_wl = {**d, "striking": {**d["striking"], "bow": paraboloid_waterlines(bow)}}
+    shapes = {"paraboloid (model scale, oblique 60°)": scenario_from_dict(d),
+              "its lines plan (waterlines table)": scenario_from_dict(d_wl),
+              "bulb_and_stem (full scale, 4 m/s)": collsim.load_scenario(STEM)}
+    res["bow_shapes"] = {}
+    print(f"
+{'bow shape':40}{'cases/s':>10}{'µs/step':>10}{'columns/step':>14}")
+    nsh = 16 if q else 64
+    for label, s0 in shapes.items():
+        scs = cases(s0, nsh)
+        tm = kernel_time(scs, cores, reps)
+        p = pack_batch(scs)
+        out, _, _ = run_chunk(*p.kernel_args())
+        steps = out[:, L.OUT_N_STEPS].sum()
+        cols = out[:, L.OUT_COLUMNS].sum() / steps
+        res["bow_shapes"][label] = {"cases_per_s": nsh / tm, "us_per_step": tm * cores / steps * 1e6,
+                                    "columns_per_step": cols}
+        print(f"{label:40}{nsh / tm:10.1f}{tm * cores / steps * 1e6:10.1f}{cols:14.0f}")
 
     # --- sweep end-to-end vs kernel only
     ncase = 256 if q else 2048

@@ -1,4 +1,4 @@
-"""Front surfaces of the striking bow (docs/model.md §4.1): the tables the kernel integrates over,
+"""Front surfaces of the striking bow (docs/model.md §4): the tables the kernel integrates over,
 and the shape's own force law for the decoupled estimates and the checks.
 
 Every bow is a front surface seen from ahead, a graph over A's (y, z) plane::

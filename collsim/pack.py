@@ -229,7 +229,7 @@ def pack_table_bow_case(scenario: Scenario, row: np.ndarray) -> None:
     sized from the contact patch the case develops — ``contact_elements`` cells across the width and
     the height of the front's cut at 1.25 × the decoupled penetration (Minorsky's normal energy with
     the front's own force law, ``collsim.bows.ForceLaw``), at least 1/240 of the table's extents —
-    and extending over the whole table plus the sliding allowance (docs/model.md §4.1)."""
+    and extending over the whole table plus the sliding allowance (docs/model.md §4)."""
     from .decoupled import minorsky
 
     a, col, sol = scenario.striking, scenario.collision, scenario.solver

@@ -39,6 +39,11 @@ def test_symmetric_impact_matches_the_closed_form():
           f"δ = {pen_closed * 1e3:.3f} mm (coupled {p.max_penetration * 1e3:.3f})")
     assert e.deformation_energy == pytest.approx(e_closed, rel=0.01)
     assert p.max_penetration == pytest.approx(pen_closed, rel=0.02)
+    # the damage box to sub-cell accuracy: the bulb's section at the reached depth (it was 14 % short
+    # at the crush cells' centres, and the same for 16, 24 and 48 elements)
+    bow, d = scn.striking.bow, p.max_penetration
+    assert p.damage_length == pytest.approx(2 * bow.a * math.sqrt(d / bow.c), rel=0.01)
+    assert p.damage_z_max - p.damage_z_min == pytest.approx(2 * bow.b * math.sqrt(d / bow.c), rel=0.01)
     # the force went through both COGs: no roll, pitch or yaw, no vertical or tangential force
     ts = res.timeseries
     for col in ("striking_roll", "striking_pitch", "striking_yaw", "struck_roll", "struck_pitch", "struck_yaw"):

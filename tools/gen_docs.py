@@ -21,10 +21,12 @@ sys.path.insert(0, str(ROOT))
 from collsim.io.schema import (DECOUPLED_COLUMNS, ENERGY_COLUMNS, PATH_COLUMNS, PENETRATION_COLUMNS,  # noqa: E402
                                TIMESERIES_COLUMNS)
 from collsim.kernels import layout as L  # noqa: E402
-from collsim.model import Bow, Collision, Environment, HullGirder, Ship, Side, Solver, Tank  # noqa: E402
+from collsim.model import Bow, Collision, Environment, HullGirder, Ship, Side, Solver, Tank, Waterline  # noqa: E402
 from collsim.model._fields import _allowed  # noqa: E402
+from collsim.model.ship import _BOW_OPTIONAL, BOW_KEYS  # noqa: E402
 
 TABLES = [("[environment]", Environment), ("[striking] and [struck]", Ship), ("[striking.bow]", Bow),
+          ("[[striking.bow.waterlines]]", Waterline),
           ("[[striking.tanks]] and [[struck.tanks]]", Tank), ("[struck.side]", Side),
           ("[struck.hull_girder]", HullGirder), ("[collision]", Collision), ("[solver]", Solver)]
 
@@ -33,15 +35,17 @@ STATUS_TEXT = {
     "ok": "the contact ended and the ships separate",
     "non_finite": "the integration produced a non-finite number (a numerical failure, not a physical outcome)",
     "roll_limit": "a ship rolled beyond `solver.roll_limit`: the linear restoring model no longer holds",
-    "bow_overrun": "the side reached the bulb's usable length: the bow behind the bulb would strike",
+    "bow_overrun": "the side reached a part of the bow that is not described (beyond the bulb's usable length, "
+                   "the end of the lines plan, the ship's half-breadth)",
     "max_duration": "`solver.max_duration` was reached during contact",
     "contact_grid_exceeded": "the contact slid beyond the crush-history grid: raise `solver.contact_slide`",
     "no_contact": "the ships never touched within `solver.max_duration`",
     "sloshing_roof": "the run completed, but the sloshing reached a tank roof: the linear model was outside its range",
     "energy_balance": "the run completed, but the energy balance residual exceeded 0.5 % of the available energy "
                       "at some step: the fixed step did not resolve the case (refine `solver.time_step`)",
-    "glancing_angle": "not run: at this angle the first contact lies on the rim of the usable bulb, so the bow above "
-                      "or behind it would strike first (`validate` and `run` warn with the bulb's range of angles)",
+    "glancing_angle": "not run: at this angle the first contact lies on a part of the bow that is not described (the "
+                      "rim of the usable bulb, the end of the lines), so that part would strike first (`validate` and "
+                      "`run` warn with the bow's range of angles)",
 }
 
 
@@ -75,6 +79,13 @@ def keys_section() -> str:
             doc = f.metadata.get("doc")
             out.append(f"| `{f.name}` | {_default(f)} | {allowed}{'; ' + doc if doc else ''} |")
         out.append("")
+        if cls is Bow:
+            out += ["Keys of each shape (the others must be absent; `a|b`: one of the two):", ""]
+            for shape, keys in BOW_KEYS.items():
+                opt = _BOW_OPTIONAL.get(shape, ())
+                out.append(f"- `{shape}`: " + ", ".join(f"`{k}`" for k in keys)
+                           + (" (optional: " + ", ".join(f"`{k}`" for k in opt) + ")" if opt else ""))
+            out.append("")
     return "\n".join(out).rstrip() + "\n"
 
 

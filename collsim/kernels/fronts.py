@@ -1,4 +1,4 @@
-"""Tabulated front surfaces of the striking bow (docs/model.md §4.1; built by ``collsim.bows``).
+"""Tabulated front surfaces of the striking bow (docs/model.md §4; built by ``collsim.bows``).
 
 The bow's front is x = x_ref − F(y, z) in A's body frame, F held as bicubic Hermite patches on a
 regular node grid over y >= 0 (mirror symmetric: F(−y, z) = F(y, z)) and z, with a described
