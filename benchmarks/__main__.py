@@ -239,8 +239,7 @@ def main(argv=None) -> int:
               "its lines plan (waterlines table)": scenario_from_dict(d_wl),
               "bulb_and_stem (full scale, 4 m/s)": collsim.load_scenario(STEM)}
     res["bow_shapes"] = {}
-    print(f"
-{'bow shape':40}{'cases/s':>10}{'µs/step':>10}{'columns/step':>14}")
+    print(f"\n{'bow shape':40}{'cases/s':>10}{'µs/step':>10}{'columns/step':>14}")
     nsh = 16 if q else 64
     for label, s0 in shapes.items():
         scs = cases(s0, nsh)

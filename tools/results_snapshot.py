@@ -46,15 +46,19 @@ def main(argv: list[str]) -> int:
             df.to_pickle(folder / f"{k}.pkl")
         print(f"wrote {len(now)} tables to {folder}")
         return 0
-    bad = 0
+    bad = new = 0
     for k, df in now.items():
+        if not (folder / f"{k}.pkl").exists():
+            new += 1
+            print(f"NEW {k}: not in the snapshot (a scenario added since)")
+            continue
         ref = pd.read_pickle(folder / f"{k}.pkl")
         try:
             pd.testing.assert_frame_equal(df, ref, check_exact=True)
         except AssertionError as exc:
             bad += 1
             print(f"DIFFERENT {k}: {str(exc).splitlines()[0:3]}")
-    print(f"{len(now) - bad} of {len(now)} tables identical bit for bit")
+    print(f"{len(now) - bad - new} of {len(now) - new} tables identical bit for bit")
     return 1 if bad else 0
 
 

@@ -67,6 +67,8 @@ model replaces traction_parts.
 
 import math
 
+import numba
+
 from ._jit import jit
 from .complementary import mode_shape
 from .fronts import edge_fraction, face_point_table, table_deepest, table_footprint, table_heights
@@ -290,7 +292,7 @@ def face_point(fr, uc, wc):
 
 
 @jit(inline="always")
-def coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss):
+def coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table):
     """Fraction of the element below the side plane, from its depth range over the cell and the cell-mean
     depth of the curved face (second order).  G = (1, G_y, G_z) is the front's gradient, H (h_yy, h_yz,
     h_zz) its Hessian and gss = dᵀHd.  Returns (cov, s_u, s_w, s_uu, s_ww): the face's slope and
@@ -302,10 +304,15 @@ def coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss):
     sw = -(e20 + Gy * e21 + Gz * e22) / sq
     eps = abs(ne1 + cosa * su) * du + abs(ne2 + cosa * sw) * dw
     # curvature of the face along u and w: s_uu = −(g_uu + 2 g_us s_u + g_ss s_u²)/g_s
-    guu = hyy * e11 * e11 + 2.0 * hyz * e11 * e12 + hzz * e12 * e12
-    gww = hyy * e21 * e21 + 2.0 * hyz * e21 * e22 + hzz * e22 * e22
-    gus = hyy * e11 * da1 + hyz * (e11 * da2 + e12 * da1) + hzz * e12 * da2
-    gws = hyy * e21 * da1 + hyz * (e21 * da2 + e22 * da1) + hzz * e22 * da2
+    guu = hyy * e11 * e11 + hzz * e12 * e12
+    gww = hyy * e21 * e21 + hzz * e22 * e22
+    gus = hyy * e11 * da1 + hzz * e12 * da2
+    gws = hyy * e21 * da1 + hzz * e22 * da2
+    if table:                                        # the paraboloid's Hessian is diagonal
+        guu += 2.0 * hyz * e11 * e12
+        gww += 2.0 * hyz * e21 * e22
+        gus += hyz * (e11 * da2 + e12 * da1)
+        gws += hyz * (e21 * da2 + e22 * da1)
     suu = -(guu + 2.0 * gus * su + gss * su * su) / sq
     sww = -(gww + 2.0 * gws * sw + gss * sw * sw) / sq
     if eps > 0.0:
@@ -317,7 +324,7 @@ def coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss):
 
 
 @jit(inline="always")
-def advancing_fraction(fr, su, sw, inx, iny, inz, gnorm, vn, vtx, vty, vtz, hyy, hyz, hzz):
+def advancing_fraction(fr, su, sw, inx, iny, inz, gnorm, vn, vtx, vty, vtz, hyy, hyz, hzz, table):
     """Part of the cell that advances into the foam (v·n > 0), v·n taken linear over the cell:
     d(v·n)/du = (W × q_u)·n + v_t·(H q_u)/|G|, q_u = E1 + s_u d, H the front's Hessian."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
@@ -329,10 +336,15 @@ def advancing_fraction(fr, su, sw, inx, iny, inz, gnorm, vn, vtx, vty, vtz, hyy,
     qwx = e20 + sw * da0
     qwy = e21 + sw * da1
     qwz = e22 + sw * da2
+    hu = vty * hyy * quy + vtz * hzz * quz           # v_t·(H q_u)
+    hw = vty * hyy * qwy + vtz * hzz * qwz
+    if table:                                        # the paraboloid's Hessian is diagonal
+        hu += hyz * (vty * quz + vtz * quy)
+        hw += hyz * (vty * qwz + vtz * qwy)
     dvu = ((wy * quz - wz * quy) * inx + (wz * qux - wx * quz) * iny + (wx * quy - wy * qux) * inz
-           + (vty * hyy * quy + vty * hyz * quz + vtz * hyz * quy + vtz * hzz * quz) / gnorm)
+           + hu / gnorm)
     dvw = ((wy * qwz - wz * qwy) * inx + (wz * qwx - wx * qwz) * iny + (wx * qwy - wy * qwx) * inz
-           + (vty * hyy * qwy + vty * hyz * qwz + vtz * hyz * qwy + vtz * hzz * qwz) / gnorm)
+           + hw / gnorm)
     epsv = abs(dvu) * du + abs(dvw) * dw
     if epsv > 0.0:
         return min(max(0.5 + vn / epsv, 0.0), 1.0)
@@ -403,7 +415,7 @@ NO_ELEMENT = (False, False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.
 
 
 @jit(inline="always")
-def front_point(fr, bw, uc, wc):
+def front_point(fr, bw, uc, wc, table):
     """Where column (u, w) meets the bow's front, for either shape: (found, s, G·d, qx, qy, qz − z_t,
     G_y, G_z, h_yy, h_yz, h_zz, dᵀHd, margin, edge, dz_lo, dz_hi), G = (1, G_y, G_z) the gradient of
     the front's g = x − x_ref + F(y, z) and H its (y, z) Hessian; margin < 0 beyond the described
@@ -413,7 +425,7 @@ def front_point(fr, bw, uc, wc):
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
      gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
-    if shape == BOW_TABLE:
+    if table:
         X0 = q0x + uc * e10 + wc * e20
         found, s, gd, qy, qz, Fy, Fz, Fyy, Fyz, Fzz, margin = face_point_table(
             bw, tab, X0 - bw[tab + BT_XREF], q0y + uc * e11 + wc * e21, q0z + uc * e12 + wc * e22, da0, da1, da2)
@@ -427,7 +439,7 @@ def front_point(fr, bw, uc, wc):
 
 
 @jit(inline="always")
-def column_element(i, j, fr, bw):
+def column_element(i, j, fr, bw, table):
     """The element of column (i, j): where the bow's front meets the column and how much of the cell
     lies below the side plane.  Returns (found, depth, cov, s, sq, qx, qy, qz − z_t, pz, s_u, s_w,
     s_uu, s_ww, G_y, G_z, h_yy, h_yz, h_zz, dz_lo, dz_hi) (the last two: :func:`front_point`); ``found`` is False without a face on the described bow
@@ -437,7 +449,7 @@ def column_element(i, j, fr, bw):
      gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
     uc = u0 + (i + 0.5) * du
     wc = w0 + (j + 0.5) * dw
-    found, s, sq, qx, qy, qzr, Gy, Gz, hyy, hyz, hzz, gss, margin, edge, dz_lo, dz_hi = front_point(fr, bw, uc, wc)
+    found, s, sq, qx, qy, qzr, Gy, Gz, hyy, hyz, hzz, gss, margin, edge, dz_lo, dz_hi = front_point(fr, bw, uc, wc, table)
     pz = goz + uc * ge1z + wc * ge2z + s * gd0z
     depth = depth_o + uc * ne1 + wc * ne2 + s * cosa
     if not found or margin < 0.0 or edge <= 0.0 or pz < z_keel or pz > z_deck:
@@ -446,14 +458,15 @@ def column_element(i, j, fr, bw):
         beyond = found and margin < 0.0 and edge > 0.0 and z_keel <= pz <= z_deck and depth > 0.0
         return (False, depth, -1.0 if beyond else 0.0, s, sq, qx, qy, qzr, pz, 0.0, 0.0, 0.0, 0.0, Gy, Gz, hyy,
                 hyz, hzz, dz_lo, dz_hi)
-    cov, su, sw, suu, sww = coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss)
+    cov, su, sw, suu, sww = coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table)
     if edge < 1.0:
         cov *= edge
     return True, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz, dz_lo, dz_hi
 
 
 @jit(inline="always")
-def element_load(i, j, fr, vreg, dold, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz):
+def element_load(i, j, fr, vreg, dold, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz,
+                 table):
     """Tractions on a covered element whose column was crushed to ``dold`` before.  Returns (loaded,
     crushing with damage, N·|S| share, the face point q (3), the element's force (3), its friction part
     (3), its crushing part (3), the extents x_lo, x_hi, z_lo, z_hi (B frame) of its crushed part
@@ -472,7 +485,7 @@ def element_load(i, j, fr, vreg, dold, depth, cov, s, sq, qx, qy, qzr, pz, su, s
     vz = u0z + wx * qy - wy * qx
     vn = vx * inx + vy * iny + vz * inz
     adv = advancing_fraction(fr, su, sw, inx, iny, inz, gnorm, vn, vx - vn * inx, vy - vn * iny, vz - vn * inz,
-                             hyy, hyz, hzz)
+                             hyy, hyz, hzz, table)
     m_crush, m_el, front = traction_parts(fr, cov, adv, dold - depth, suu, sww)
     m = m_crush + m_el
     if m <= 0.0:
@@ -523,6 +536,10 @@ def crushed_extent(depth, au, aw, hu, hw, px, pz, xu, xw, zu, zw):
     and the rim's crossings of the edges — and its x, z extremes lie at those vertices (the face
     point's x, z change by x_u, x_w, z_u, z_w per unit u, w).  Sub-cell damage extents: the damage
     box does not snap to the crush grid."""
+    if depth - abs(au) * hu - abs(aw) * hw >= 0.0:       # the whole cell is below the plane
+        ex = abs(xu) * hu + abs(xw) * hw
+        ez = abs(zu) * hu + abs(zw) * hw
+        return px - ex, px + ex, pz - ez, pz + ez
     lo_x = lo_z = math.inf
     hi_x = hi_z = -math.inf
     d0 = depth - au * hu - aw * hw
@@ -544,9 +561,10 @@ def _accumulate(Fx, Fy, Fz, Mx, My, Mz, qx, qy, qz, fx, fy, fz):
 
 
 @jit
-def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs):
+def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, table):
     """Σ over the columns of the footprint: forces and their moments about A's COG (total, friction,
     crushing), the normal-force sum, loaded elements and the damage extents, into the CS_* slots."""
+    numba.literally(table)
     Fx = Fy = Fz = Mx = My = Mz = 0.0
     fFx = fFy = fFz = fMx = fMy = fMz = 0.0
     cFx = cFy = cFz = cMx = cMy = cMz = 0.0
@@ -557,7 +575,7 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs):
     for i in range(i0, i1):
         for j in range(j0, j1):
             (found, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz,
-             hzz, dz_lo, dz_hi) = column_element(i, j, fr, bw)
+             hzz, dz_lo, dz_hi) = column_element(i, j, fr, bw, table)
             if not found:
                 if cov < 0.0:
                     beyond += 1
@@ -569,7 +587,7 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs):
                 continue
             (loaded, damaged, dn, qx, qy, qz, fx, fy, fz, ftx, fty, ftz, cfx, cfy, cfz, xlo, xhi, zlo, zhi,
              m_crush, pzk) = element_load(i, j, fr, vreg, dold, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz,
-                               hyy, hyz, hzz)
+                               hyy, hyz, hzz, table)
             if not loaded:
                 continue
             nsum += dn
@@ -637,7 +655,11 @@ def contact_eval(y, case, ws, update):
             i0, i1, j0, j1, grid_out = footprint_box(sa, gg, Rs[R_BA], cs, rstar)
     if i1 > i0 and j1 > j0:
         visited = (i1 - i0) * (j1 - j0)
-        integrate_footprint(i0, i1, j0, j1, grid, update, vreg, load_frame(sa, sb, cp, gg, cs), bw, cs)
+        fr = load_frame(sa, sb, cp, gg, cs)
+        if sa[SH_BOW_SHAPE] == BOW_TABLE:        # one compiled loop per shape (a literal argument)
+            integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, True)
+        else:
+            integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, False)
         if sa[SH_BOW_SHAPE] == BOW_TABLE and cs[CS_BEYOND] > 0.0:
             overrun = True
     write_contact(sa, sb, gg, Rs[R_BA], cs, held, diag, grid_out, visited, overrun)
