@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from collsim.kernels import layout as L
-from collsim.kernels.case import grid_geometry, initial_state
+from collsim.kernels.case import contact_scratch, grid_geometry, initial_state
 from collsim.kernels.contact import VIRGIN, contact_eval
 from collsim.model import scenario_from_dict
 from collsim.model.scenario import read_toml
@@ -73,7 +73,7 @@ class ContactHarness:
         self.held = np.zeros(L.N_HELD)
         self.diag = np.zeros(L.N_DIAG)
         self.Rs = np.zeros((L.N_ROT, 3, 3))
-        self.cs = np.zeros(L.N_CS)
+        self.cs = contact_scratch(self.sa, self.bw)
         self.beta = self.cp[L.CP_ANGLE]
         self.axis = np.array([math.cos(self.beta), -math.sin(self.beta), 0.0])   # A's x axis, inertial = B frame
 
@@ -91,7 +91,7 @@ class ContactHarness:
 
     def eval(self, y, update=True, vreg=1e-12):
         self.held[L.HF_VREG] = vreg
-        contact_eval(y, (self.sa, self.sb, self.cp, np.zeros((0, L.N_OSC)), np.zeros((0, L.N_SS)), self.bw),
+        contact_eval(y, (self.sa, self.sb, self.cp, np.zeros((0, L.N_OSC)), np.zeros((0, L.N_SS))),
                      (self.gg, self.grid, self.held, self.diag, self.Rs, self.cs, np.zeros(L.N_WK)), update)
         f_b = self.held[L.HF_CONTACT_B:L.HF_CONTACT_B + 3].copy()    # force on B, B frame
         return f_b, self.diag.copy()

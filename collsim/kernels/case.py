@@ -18,7 +18,7 @@ fixed step:
   ``glancing_angle`` cases are not integrated; ``write_energies``/``write_damage`` fill the result
   row, where ``energy_balance`` and ``sloshing_roof`` are decided.  Nothing raises.
 
-The kernel's functions take the case's packed inputs as one tuple ``case = (sa, sb, cp, osc, ss, bw)`` and
+The kernel's functions take the case's packed inputs as one tuple ``case = (sa, sb, cp, osc, ss)`` and
 its work arrays as ``ws = (gg, grid, held, diag, Rs, cs, wk)`` (layouts GG_*, the crush history,
 HF_*, CD_*, R_*, CS_*, WK_*); all are allocated once per case, before the step loop.
 """
@@ -30,9 +30,10 @@ from ._jit import jit
 from .complementary import (beam_energy, beam_rhs, max_wave_ratio, mode_shape, slosh_energies, slosh_rhs,
                             slosh_wrench)
 from .contact import VIRGIN, contact_eval, crushed_volume, friction_vreg
+from .fronts import table_size
 from .hydro import drag_wrench, restoring_wrench
 from .integrator import N_STAGES, dp5_error_norm, dp5_solution, dp5_stage_state
-from .layout import (BOW_TABLE, CP_FC_X, CP_FC_Y, CP_GLANCING, CP_GRID_DU, CP_GRID_DW, CP_GRID_HU, CP_GRID_HW,
+from .layout import (BOW_TABLE, SH_BOW_TAB, CP_FC_X, CP_FC_Y, CP_GLANCING, CP_GRID_DU, CP_GRID_DW, CP_GRID_HU, CP_GRID_HW,
                      CP_GRID_ZA, SH_BOW_SHAPE, N_DOF, S_PHI, S_PSI, S_R, S_V, S_Y, S_Z, BALANCE_LIMIT, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN,
                      CD_FT, CD_FX, CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_TIP_X, CD_TIP_Y, CD_TIP_Z,
                      CD_VISITED, CD_VN, CP_ANGLE, CP_DRAG, CP_DT, CP_MIDPOINT_CONTACT, CP_N_ELEMENTS, CP_N_STEPS,
@@ -203,7 +204,7 @@ def state_offsets(sa, sb):
 def ship_wrenches(y, case, ws, o_osc_a, o_osc_b, o_ss_a, o_ss_b):
     """The stage-wise wrenches on both ships (restoring, sloshing masses and their momentum, the memory
     force) into their WK_* slots, and the totals with the held contact and drag in WK_TOT_*."""
-    sa, sb, cp, osc, ss, _ = case
+    sa, sb, cp, osc, ss = case
     gg, grid, held, diag, Rs, cs, wk = ws
     restA = wk[WK_REST_A:WK_REST_A + 6]
     restB = wk[WK_REST_B:WK_REST_B + 6]
@@ -232,7 +233,7 @@ def collision_rhs(y, dydt, case, ws):
     memory force is the held convolution, or with state-space blocks the blocks' output at this stage
     (its states are integrated with the ships, so it needs no holding).  ``case`` is the tuple of the
     case's packed inputs (sa, sb, cp, osc, ss), ``ws`` its work arrays (gg, grid, held, diag, Rs, cs, wk)."""
-    sa, sb, cp, osc, ss, _ = case
+    sa, sb, cp, osc, ss = case
     gg, grid, held, diag, Rs, cs, wk = ws
     if cp[CP_STAGE_CONTACT] > 0.5:
         contact_eval(y, case, ws, False)
@@ -320,7 +321,7 @@ def _energy_balance(y, sa, sb, osc, e0):
 
 @jit
 def _record_ts(ts, row, t, y, case, ws, bal, wave):
-    sa, sb, cp, osc, ss, _ = case
+    sa, sb, cp, osc, ss = case
     gg, grid, held, diag, Rs, cs, wk = ws
     ts[row, TS_T] = t
     for i in range(12):
@@ -363,7 +364,7 @@ def evaluate_held(n, y, yev, K6, midpoint, case, mem, vh, ws):
     """The forces held over step n: the memory convolution (direct mode), then contact and drag at the
     step's start ("step") or at its midpoint predicted from the last step's final derivative K6
     (FSAL), y + ½Δt·f(y) ("midpoint": second order in Δt); the crush history advances there."""
-    sa, sb, cp, osc, ss, _ = case
+    sa, sb, cp, osc, ss = case
     gg, grid, held, diag, Rs, cs, wk = ws
     dt = cp[CP_DT]
     ye = y
@@ -435,7 +436,7 @@ def step_status(trk, diag, y, cp, n, n_max):
 def advance(y, stages, case, ws):
     """One step from y (in place); returns its error norm, or NaN if the new state is not finite."""
     K, ytmp, ynew = stages
-    _, _, cp, _, _, _ = case
+    _, _, cp, _, _ = case
     err = collision_step(y, cp[CP_DT], stages, case, ws)
     for i in range(y.shape[0]):
         if not math.isfinite(ynew[i]):
@@ -450,7 +451,7 @@ def advance(y, stages, case, ws):
 @jit
 def integrate(y, yev, stages, case, mem, vh, ws, trk, hist, ts):
     """The step loop; returns (status, time at the end, steps done)."""
-    sa, sb, cp, osc, ss, _ = case
+    sa, sb, cp, osc, ss = case
     gg, grid, held, diag, Rs, cs, wk = ws
     n_max = int(cp[CP_N_STEPS])
     dt = cp[CP_DT]
@@ -490,7 +491,7 @@ def integrate(y, yev, stages, case, mem, vh, ws, trk, hist, ts):
 def write_energies(out, y, case, trk, status):
     """Energy slots of the result row; returns the final status (numerics first, then the model's
     range: ``energy_balance`` before ``sloshing_roof``)."""
-    sa, sb, cp, osc, ss, _ = case
+    sa, sb, cp, osc, ss = case
     e0, wmax = trk[TR_E0], trk[TR_WMAX]
     out[OUT_AVAILABLE] = e0
     out[OUT_DEFORMATION] = wmax
@@ -571,6 +572,19 @@ def new_tracker():
 
 
 @jit
+def contact_scratch(sa, bw):
+    """The contact scratch of one case (CS_* slots), with a table bow's front table copied behind them
+    from CS_TABLE (its block of the bow table, ``collsim.kernels.fronts``)."""
+    if sa[SH_BOW_SHAPE] != BOW_TABLE:
+        return np.zeros(N_CS)
+    o = int(sa[SH_BOW_TAB])
+    n = table_size(bw, o)
+    cs = np.zeros(N_CS + n)
+    cs[N_CS:] = bw[o:o + n]
+    return cs
+
+
+@jit
 def simulate_case(sa, sb, cp, osc, mem, ss, bw, out, path, ts):
     """Simulate one case; fill ``out`` (N_OUT), ``path`` (PATH_N × 2) and up to ``ts.shape[0]``
     rows of ``ts`` (N_TS columns; pass a 0-row array for none).  ``osc`` is the oscillator table
@@ -588,8 +602,8 @@ def simulate_case(sa, sb, cp, osc, mem, ss, bw, out, path, ts):
     nu, nw = grid_geometry(sa, sb, cp, gg)
     grid = np.full((nu, nw), VIRGIN)
     ws = (gg, grid, np.zeros(N_HELD), np.zeros(N_DIAG), np.zeros((N_ROT, 3, 3)),
-          np.zeros(N_CS), np.zeros(N_WK))
-    case = (sa, sb, cp, osc, ss, bw)
+          contact_scratch(sa, bw), np.zeros(N_WK))
+    case = (sa, sb, cp, osc, ss)
     hist = np.empty((n_max + 1, 4))
     vh = np.zeros((2, N_DOF, n_max + 1))          # velocity history for the radiation memory
     trk = new_tracker()

@@ -72,7 +72,7 @@ import numba
 from ._jit import jit
 from .complementary import mode_shape
 from .fronts import edge_fraction, face_point_table, table_deepest, table_footprint, table_heights
-from .layout import (BOW_TABLE, BT_XREF, CS_BEYOND, CS_DOFF, CS_PEN, SH_BOW_SHAPE, SH_BOW_TAB, N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
+from .layout import (BOW_TABLE, BT_XREF, CS_BEYOND, CS_DOFF, CS_TABLE, CS_PEN, SH_BOW_SHAPE, N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
                      CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VISITED,
                      CD_VN, CP_DT, CP_MU, CP_SIGMA, CP_SPEED, CP_SPRINGBACK, CS_ACTIVE, CS_ALPHA, CS_CF, CS_CM,
                      CS_COSA, CS_D0, CS_DA, CS_DEPTH_O, CS_DN, CS_E1, CS_E2, CS_F, CS_FF, CS_FM, CS_M, CS_NA,
@@ -135,7 +135,7 @@ def deepest_point(sa, cs):
 
 
 @jit
-def contact_frame(y, sa, sb, bw, gg, Rs, cs):
+def contact_frame(y, sa, sb, gg, Rs, cs):
     """Everything of one evaluation that does not depend on the column: the grid vectors, column
     direction and side normal in A's frame (q = R_BAᵀ(p − t)), the deepest bulb point, the girder's
     deflection there (it moves the side and its foam by φ(x_c)·p along B's y: a sliding bulb moves
@@ -154,7 +154,7 @@ def contact_frame(y, sa, sb, bw, gg, Rs, cs):
         cs[CS_RABT + i] = RBA[0, i] * t0 + RBA[1, i] * t1 + RBA[2, i] * t2
     Nx, Ny, Nz = gg[GG_N], gg[GG_N + 1], gg[GG_N + 2]
     table = sa[SH_BOW_SHAPE] == BOW_TABLE
-    phi_max = table_deepest(bw, int(sa[SH_BOW_TAB]), cs) if table else deepest_point(sa, cs)
+    phi_max = table_deepest(cs, CS_TABLE, cs) if table else deepest_point(sa, cs)
     if sb[SH_BEAM_ON] > 0.5:
         xcb = RBA[0, 0] * cs[CS_QM] + RBA[0, 1] * cs[CS_QM + 1] + RBA[0, 2] * cs[CS_QM + 2] + t0
         gg[GG_PHI_C] = mode_shape(xcb + sb[SH_BEAM_X0], sb[SH_BEAM_L])
@@ -202,8 +202,7 @@ def load_frame(sa, sb, cp, gg, cs):
             sa[SH_BOW_C], sa[SH_TIP_X], sa[SH_TIP_Z], sa[SH_BOW_LEN],
             gg[GG_DU], gg[GG_DW], gg[GG_U0], gg[GG_W0], gg[GG_O], gg[GG_O + 2], gg[GG_E1], gg[GG_E1 + 2],
             gg[GG_E2], gg[GG_E2 + 2], gg[GG_D0], gg[GG_D0 + 2], gg[GG_Z_KEEL], gg[GG_Z_DECK],
-            cp[CP_SIGMA], cp[CP_MU], cp[CP_SPRINGBACK], sb[SH_LCG], sb[SH_KG], int(sa[SH_BOW_SHAPE]),
-            int(sa[SH_BOW_TAB]))
+            cp[CP_SIGMA], cp[CP_MU], cp[CP_SPRINGBACK], sb[SH_LCG], sb[SH_KG], int(sa[SH_BOW_SHAPE]), CS_TABLE)
 
 
 @jit
@@ -451,15 +450,18 @@ def column_element(i, j, fr, bw, table):
     wc = w0 + (j + 0.5) * dw
     found, s, sq, qx, qy, qzr, Gy, Gz, hyy, hyz, hzz, gss, margin, edge, dz_lo, dz_hi = front_point(fr, bw, uc, wc, table)
     pz = goz + uc * ge1z + wc * ge2z + s * gd0z
-    depth = depth_o + uc * ne1 + wc * ne2 + s * cosa
     if not found or margin < 0.0 or edge <= 0.0 or pz < z_keel or pz > z_deck:
-        # no face, beyond the described bow (flagged as overrun: depth returned, cov −1), or above
-        # the deck / below the keel
-        beyond = found and margin < 0.0 and edge > 0.0 and z_keel <= pz <= z_deck and depth > 0.0
-        return (False, depth, -1.0 if beyond else 0.0, s, sq, qx, qy, qzr, pz, 0.0, 0.0, 0.0, 0.0, Gy, Gz, hyy,
+        # no face, beyond the described bow (a table's flags an overrun: cov −1), or above the deck /
+        # below the keel (the paraboloid's overrun follows from its rim, write_contact)
+        beyond = False
+        if table:
+            beyond = (found and margin < 0.0 and edge > 0.0 and z_keel <= pz <= z_deck
+                      and depth_o + uc * ne1 + wc * ne2 + s * cosa > 0.0)
+        return (False, 0.0, -1.0 if beyond else 0.0, s, sq, qx, qy, qzr, pz, 0.0, 0.0, 0.0, 0.0, Gy, Gz, hyy,
                 hyz, hzz, dz_lo, dz_hi)
+    depth = depth_o + uc * ne1 + wc * ne2 + s * cosa
     cov, su, sw, suu, sww = coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table)
-    if edge < 1.0:
+    if table and edge < 1.0:
         cov *= edge
     return True, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz, dz_lo, dz_hi
 
@@ -577,7 +579,7 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, table):
             (found, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz,
              hzz, dz_lo, dz_hi) = column_element(i, j, fr, bw, table)
             if not found:
-                if cov < 0.0:
+                if table and cov < 0.0:
                     beyond += 1
                 continue
             dold = grid[i, j]
@@ -597,11 +599,13 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, table):
             fFx, fFy, fFz, fMx, fMy, fMz = _accumulate(fFx, fFy, fFz, fMx, fMy, fMz, qx, qy, qz, ftx, fty, ftz)
             active += 1
             if damaged:
-                # the crushed part of a cell across the bow's deck or lowest line ends there
+                if table:               # the crushed part of a cell across the bow's deck or lowest line ends there
+                    zlo = max(zlo, pzk + dz_lo)
+                    zhi = min(zhi, pzk + dz_hi)
                 xmin = min(xmin, xlo)
                 xmax = max(xmax, xhi)
-                zmin = min(zmin, max(zlo, pzk + dz_lo))
-                zmax = max(zmax, min(zhi, pzk + dz_hi))
+                zmin = min(zmin, zlo)
+                zmax = max(zmax, zhi)
     _put3(cs, CS_F, Fx, Fy, Fz)
     _put3(cs, CS_M, Mx, My, Mz)
     _put3(cs, CS_FF, fFx, fFy, fFz)
@@ -629,14 +633,15 @@ def contact_eval(y, case, ws, update):
     """Contact wrenches on both ships at state ``y`` (see the module docstring).
 
     ``case`` = (sa, sb, cp, osc, ss) are the case's packed inputs, ``ws`` = (gg, grid, held, diag, Rs, cs,
-    wk) its work arrays (``collsim.kernels.case``).  Reads the friction regularisation speed from
+    wk) its work arrays (``collsim.kernels.case``); a table bow's front table is the tail of ``cs`` from
+    CS_TABLE (copied there once per case: no further array travels through the kernel's calls).  Reads the friction regularisation speed from
     held[HF_VREG]; writes the held contact, friction and crushing wrenches into ``held`` and the
     diagnostics into ``diag``; with ``update`` the crush history ``grid`` is advanced to this state.
     """
-    sa, sb, cp, _, _, bw = case
+    sa, sb, cp, _, _ = case
     gg, grid, held, diag, Rs, cs, _ = ws
     vreg = held[HF_VREG]
-    contact_frame(y, sa, sb, bw, gg, Rs, cs)
+    contact_frame(y, sa, sb, gg, Rs, cs)
     for k in range(CS_F, CS_ACTIVE + 1):
         cs[k] = 0.0
     cs[CS_XMIN] = math.inf
@@ -648,7 +653,7 @@ def contact_eval(y, case, ws, update):
     visited = 0
     i0 = i1 = j0 = j1 = 0
     if sa[SH_BOW_SHAPE] == BOW_TABLE:
-        i0, i1, j0, j1, grid_out, overrun = table_footprint(bw, int(sa[SH_BOW_TAB]), gg, Rs[R_BA], cs)
+        i0, i1, j0, j1, grid_out, overrun = table_footprint(cs, CS_TABLE, gg, Rs[R_BA], cs)
     else:
         rstar = immersed_radius(sa, cs)
         if rstar > 0.0:
@@ -657,9 +662,9 @@ def contact_eval(y, case, ws, update):
         visited = (i1 - i0) * (j1 - j0)
         fr = load_frame(sa, sb, cp, gg, cs)
         if sa[SH_BOW_SHAPE] == BOW_TABLE:        # one compiled loop per shape (a literal argument)
-            integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, True)
+            integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, cs, cs, True)
         else:
-            integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, False)
+            integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, cs, cs, False)
         if sa[SH_BOW_SHAPE] == BOW_TABLE and cs[CS_BEYOND] > 0.0:
             overrun = True
     write_contact(sa, sb, gg, Rs[R_BA], cs, held, diag, grid_out, visited, overrun)

@@ -66,6 +66,14 @@ def table_eval(bw, o, Y, Z):
     return F, sg * Ft / hy, Fu / hz, Ftt / (hy * hy), sg * Ftu / (hy * hz), Fuu / (hz * hz)
 
 
+@jit
+def table_size(bw, o):
+    """Length of the bow's block at ``o``: header, cell coefficients, node F and M, cell bounds."""
+    ny = int(bw[o + BT_NY])
+    nz = int(bw[o + BT_NZ])
+    return BT_HEAD + (BT_CELL + 1) * (nz - 1) * (ny - 1) + 2 * ny * nz
+
+
 @jit(inline="always")
 def _node_offsets(bw, o):
     """(n_y, n_z, offset of the node F values, of the node margins, of the cells' lower bounds)."""

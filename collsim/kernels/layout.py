@@ -280,6 +280,7 @@ CS_DOFF = _s.take()         # depth offset: depth(q) = N_A·q + CS_DOFF [m]
 CS_PEN = _s.take()          # table bows: depth of the deepest front point below the side plane [m]
 CS_BEYOND = _s.take()       # table bows: columns whose front beyond the described bow is in the side
 N_CS = _s.n
+CS_TABLE = N_CS             # table bows: the bow's block of the bow table (BT_*) follows, copied per case
 
 # ---------------------------------------------------------------- rotation scratch (Rs[k], 3×3 each)
 R_A = 0                     # A body → inertial
