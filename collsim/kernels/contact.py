@@ -71,14 +71,14 @@ import numba
 
 from ._jit import jit
 from .complementary import mode_shape
-from .fronts import edge_fraction, face_point_table, table_deepest, table_footprint, table_heights
+from .fronts import edge_fraction, face_point_table, grid_box, table_deepest, table_footprint, table_heights
 from .layout import (BOW_TABLE, BT_XREF, CS_BEYOND, CS_DOFF, CS_TABLE, CS_PEN, SH_BOW_SHAPE, N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
                      CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VISITED,
                      CD_VN, CP_DT, CP_MU, CP_SIGMA, CP_SPEED, CP_SPRINGBACK, CS_ACTIVE, CS_ALPHA, CS_CF, CS_CM,
                      CS_COSA, CS_D0, CS_DA, CS_DEPTH_O, CS_DN, CS_E1, CS_E2, CS_F, CS_FF, CS_FM, CS_M, CS_NA,
                      CS_NCX, CS_H11, CS_H22, CS_IA2, CS_IB2, CS_NE1, CS_NE2, CS_NSUM, CS_OB, CS_Q0, CS_QM, CS_RABT, CS_RHO, CS_RM, CS_T, CS_U0,
                      CS_VB, CS_W, CS_XMAX, CS_XMIN, CS_ZMAX, CS_ZMIN, GG_D0, GG_DU, GG_DW, GG_E1, GG_E2, GG_N,
-                     GG_NU, GG_NW, GG_O, GG_PHI_C, GG_PLANE, GG_U0, GG_W0, GG_Z_DECK, GG_Z_KEEL, HF_CONTACT_A,
+                     GG_O, GG_PHI_C, GG_PLANE, GG_U0, GG_W0, GG_Z_DECK, GG_Z_KEEL, HF_CONTACT_A,
                      HF_CONTACT_B, HF_CRUSH_A, HF_CRUSH_B, HF_FRICTION_A, HF_FRICTION_B, HF_VREG, R_A, R_B, R_BA,
                      SH_BEAM_L, SH_BEAM_ON, SH_BEAM_X0, SH_BOW_A, SH_BOW_B, SH_BOW_C, SH_BOW_LEN, SH_KG, SH_LCG,
                      SH_MINV, SH_TIP_X, SH_TIP_Z, ST_A, ST_B)
@@ -220,8 +220,6 @@ def footprint_box(sa, gg, RBA, cs, rstar):
     """Columns (i0:i1, j0:j1) that can be in contact: the bounding box of the cylinder over the
     section of radius r*, clipped to the grid (``grid_out`` if it had to be)."""
     a, b, xt, zt = sa[SH_BOW_A], sa[SH_BOW_B], sa[SH_TIP_X], sa[SH_TIP_Z]
-    du, dw, u0, w0 = gg[GG_DU], gg[GG_DW], gg[GG_U0], gg[GG_W0]
-    nu, nw = int(gg[GG_NU]), int(gg[GG_NW])
     e1x, e1y, e1z = gg[GG_E1], gg[GG_E1 + 1], gg[GG_E1 + 2]
     e2x, e2y, e2z = gg[GG_E2], gg[GG_E2 + 1], gg[GG_E2 + 2]
     ox, oy, oz = gg[GG_O], gg[GG_O + 1], gg[GG_O + 2]
@@ -250,18 +248,7 @@ def footprint_box(sa, gg, RBA, cs, rstar):
     a2w = e2x * RBA[0, 2] + e2y * RBA[1, 2] + e2z * RBA[2, 2]
     hu = rstar * math.sqrt((a * a1u) ** 2 + (b * a2u) ** 2)
     hw = rstar * math.sqrt((a * a1w) ** 2 + (b * a2w) ** 2)
-    i0 = int(math.floor((min(ucs0, ucs1) - hu - u0) / du)) - 1
-    i1 = int(math.ceil((max(ucs0, ucs1) + hu - u0) / du)) + 1
-    j0 = int(math.floor((min(wcs0, wcs1) - hw - w0) / dw)) - 1
-    j1 = int(math.ceil((max(wcs0, wcs1) + hw - w0) / dw)) + 1
-    grid_out = False
-    if i0 < 0 or j0 < 0 or i1 > nu or j1 > nw:
-        grid_out = True
-        i0 = max(i0, 0)
-        j0 = max(j0, 0)
-        i1 = min(i1, nu)
-        j1 = min(j1, nw)
-    return i0, i1, j0, j1, grid_out
+    return grid_box(gg, min(ucs0, ucs1) - hu, max(ucs0, ucs1) + hu, min(wcs0, wcs1) - hw, max(wcs0, wcs1) + hw)
 
 
 @jit(inline="always")

@@ -261,12 +261,20 @@ def table_footprint(bw, o, gg, RBA, cs):
     # inside a cell the front lies up to slope·spacing behind its corners, which moves its (u, w) by
     # that times the grid vectors' x components (small: the relative rotation of the ships)
     step = (abs(e1x) + abs(e2x)) * bw[o + BT_SLOPE] * max(hy, hz)
+    i0, i1, j0, j1, grid_out = grid_box(gg, umin - step, umax + step, wmin - step, wmax + step)
+    return i0, i1, j0, j1, grid_out, overrun
+
+
+@jit(inline="always")
+def grid_box(gg, ulo, uhi, wlo, whi):
+    """Crush-grid columns (i0:i1, j0:j1) covering u in [ulo, uhi], w in [wlo, whi] and a cell more on
+    every side, clipped to the grid; grid_out when it had to be clipped."""
     du, dw, u0, w0 = gg[GG_DU], gg[GG_DW], gg[GG_U0], gg[GG_W0]
     nu, nw = int(gg[GG_NU]), int(gg[GG_NW])
-    i0 = int(math.floor((umin - step - u0) / du)) - 1
-    i1 = int(math.ceil((umax + step - u0) / du)) + 1
-    j0 = int(math.floor((wmin - step - w0) / dw)) - 1
-    j1 = int(math.ceil((wmax + step - w0) / dw)) + 1
+    i0 = int(math.floor((ulo - u0) / du)) - 1
+    i1 = int(math.ceil((uhi - u0) / du)) + 1
+    j0 = int(math.floor((wlo - w0) / dw)) - 1
+    j1 = int(math.ceil((whi - w0) / dw)) + 1
     grid_out = False
     if i0 < 0 or j0 < 0 or i1 > nu or j1 > nw:
         grid_out = True
@@ -274,4 +282,4 @@ def table_footprint(bw, o, gg, RBA, cs):
         j0 = max(j0, 0)
         i1 = min(i1, nu)
         j1 = min(j1, nw)
-    return i0, i1, j0, j1, grid_out, overrun
+    return i0, i1, j0, j1, grid_out
