@@ -86,6 +86,36 @@ def test_bad_scenario_is_refused_with_key_and_nothing_is_written(tmp_path, name,
     assert not out.exists()
 
 
+def _without_table(text: str, table: str) -> str:
+    """The scenario text without ``[table]`` and its sub-tables (``[table.x]``, ``[[table.x]]``)."""
+    out, skip = [], False
+    for line in text.splitlines():
+        m = re.match(r"^\[\[?([\w.]+)\]\]?", line)
+        if m:
+            skip = m.group(1) == table or m.group(1).startswith(table + ".")
+        if not skip:
+            out.append(line)
+    return "\n".join(out) + "\n"
+
+
+@pytest.mark.parametrize("table", ["collision", "struck", "striking"])
+def test_a_missing_required_table_is_named_in_one_line_in_a_scenario_and_a_sweep_base(tmp_path, table):
+    """Issue #17's first item: a scenario without [collision], [struck] or [striking] — also as a
+    sweep's base — ended in a traceback (KeyError: 'unit')."""
+    bad = tmp_path / "bad.toml"
+    bad.write_text(_without_table(TEXT, table))
+    sweep = tmp_path / "sweep.toml"
+    sweep.write_text('format = 1\nbase = "bad.toml"\n[sweep]\nmethod = "grid"\n[sweep.parameters]\n'
+                     '"environment.gravity" = { values = [9.81] }\n')
+    for args in (["validate", str(bad)], ["run", str(bad), "--out", str(tmp_path / "o")],
+                 ["sweep", str(sweep), "--out", str(tmp_path / "s")]):
+        res = CliRunner().invoke(main, args)
+        assert res.exit_code == 2, res.output
+        assert f"{table}: missing required table" in res.output and f"a [{table}] table" in res.output
+        assert "Traceback" not in res.output and len(res.output.strip().splitlines()) == 1
+    assert not (tmp_path / "o").exists() and not (tmp_path / "s").exists()
+
+
 def test_debug_shows_the_traceback(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text(TEXT.replace("angle = 60.0", "angle = 0.0"))

@@ -66,6 +66,8 @@ def keyfield(name: str):
 
 
 def _allowed(md) -> str:
+    if md.get("kind") in ("nested", "key", None):
+        return ""
     unit = f" [{md['unit']}]" if md["unit"] else ""
     r = md["rule"]
     if md["kind"] == "table":
@@ -167,6 +169,8 @@ def from_mapping(cls, data: Any, key: str, nested: dict[str, Callable] | None = 
             v = data[name]
             kwargs[name] = nested[name](v, sub) if name in nested else v
         elif f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
+            if f.metadata.get("kind") == "nested":
+                raise ScenarioError(sub, "missing required table", None, f"a [{sub}] table")
             raise ScenarioError(sub, "missing required key", None, _allowed(f.metadata) or "a table")
     return cls(key=key, **kwargs)
 
