@@ -361,3 +361,20 @@ def test_waterline_heights_must_increase(tmp_path):
     d["striking"]["bow"] = copy.deepcopy(WL)
     d["striking"]["bow"]["waterlines"][1]["z"] = 3.0
     _refused(tmp_path, d, "striking.bow.waterlines.1.z: waterline heights must increase")
+
+
+@pytest.mark.parametrize("angle", [90.0, 60.0, 120.0])
+def test_decoupled_damage_of_a_lines_plan_equals_the_paraboloids_closed_form(angle):
+    """The decoupled penetration and damage length of the paraboloid's lines plan (its force law from
+    the sampled cut areas, inverted numerically) against the paraboloid's closed forms
+    δ = sqrt(2E_n/k_β), 2a·sqrt(δ/(c sin β))/sin β, for the same normal energy."""
+    from collsim.decoupled import decoupled_damage, minorsky
+
+    d = read_toml(SCENARIOS / "model_scale_oblique_60.toml")
+    d["collision"]["angle"] = angle
+    para, table = scenario_from_dict(d), scenario_from_dict(as_waterlines(d))
+    e_n = minorsky(para)
+    depth_a, length_a = decoupled_damage(para, e_n)
+    depth_t, length_t = decoupled_damage(table, e_n)
+    assert depth_t == pytest.approx(depth_a, rel=0.01)
+    assert length_t == pytest.approx(length_a, rel=0.01)
