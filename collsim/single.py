@@ -73,12 +73,19 @@ class Result:
     timeseries: pd.DataFrame
     meta: dict = field(default_factory=dict)
     _tables: dict = field(default_factory=dict, repr=False)
+    #: whether the time series was recorded (``simulate(..., timeseries=False)`` leaves it empty)
+    recorded: bool = True
 
     def write(self, out_dir: str | Path) -> list[Path]:
-        """Write energy.parquet, penetration.parquet, timeseries.parquet (each atomically)."""
+        """Write energy.parquet, penetration.parquet and, when it was recorded, timeseries.parquet
+        (each atomically); without a time series a stale timeseries.parquet of an earlier run in
+        the folder is removed, so that the folder holds one run."""
         out_dir = Path(out_dir)
-        return [write_table_atomic(self._tables[name], out_dir / f"{name}.parquet")
-                for name in ("energy", "penetration", "timeseries")]
+        names = ("energy", "penetration", "timeseries") if self.recorded else ("energy", "penetration")
+        written = [write_table_atomic(self._tables[name], out_dir / f"{name}.parquet") for name in names]
+        if not self.recorded:
+            (out_dir / "timeseries.parquet").unlink(missing_ok=True)
+        return written
 
     def summary(self) -> str:
         """A readable multi-line summary of the case."""
@@ -87,6 +94,8 @@ class Result:
         s = self.scenario
         avail = e.available_energy
         pct = (lambda v: f"{100 * v / avail:5.1f} %") if avail > 0 else (lambda v: "")
+        rad = e.radiation_damping_work_striking + e.radiation_damping_work_struck
+        drag = e.drag_work_striking + e.drag_work_struck
         lines = [
             f"collsim {__version__} — {s.name or 'scenario'}  [{s.hash}]",
             f"  angle {s.collision.angle:g}°, eccentricity {s.collision.eccentricity:g} L_B, "
@@ -101,12 +110,17 @@ class Result:
             f"    of which friction {e.friction_work:10.5g}  {pct(e.friction_work)}",
             f"  crushing work     {e.crushing_work:12.5g}  (σ_c × crushed volume "
             f"{s.struck.side.crushing_strength * p.crushed_volume:.5g}: the contact's resolution check)",
-            f"  kinetic, striking {e.kinetic_energy_striking:12.5g}  {pct(e.kinetic_energy_striking)}",
-            f"  kinetic, struck   {e.kinetic_energy_struck:12.5g}  {pct(e.kinetic_energy_struck)}",
-            f"  drag              {e.drag_work_striking + e.drag_work_struck:12.5g}  "
-            f"{pct(e.drag_work_striking + e.drag_work_struck)}",
-            f"  restoring         {e.restoring_energy:12.5g}  {pct(e.restoring_energy)}",
-            f"  balance residual  {e.energy_balance_error:12.3e}  (max over run {e.max_energy_balance_error:.3e})",
+            "  where the available energy is at the end (adds up to 100 % with the residual)",
+            f"    plastic work    {e.plastic_energy:12.5g}  {pct(e.plastic_energy)}",
+            f"    kinetic, striking {e.kinetic_energy_striking:10.5g}  {pct(e.kinetic_energy_striking)}",
+            f"    kinetic, struck {e.kinetic_energy_struck:12.5g}  {pct(e.kinetic_energy_struck)}",
+            f"    radiation damping {rad:10.5g}  {pct(rad)}",
+            f"    drag            {drag:12.5g}  {pct(drag)}",
+            f"    restoring       {e.restoring_energy:12.5g}  {pct(e.restoring_energy)}",
+            f"    sloshing        {e.sloshing_energy:12.5g}  {pct(e.sloshing_energy)}",
+            f"    hull bending    {e.bending_energy:12.5g}  {pct(e.bending_energy)}",
+            f"    residual        {e.energy_balance_error * avail:12.3g}  {pct(e.energy_balance_error * avail)}"
+            f"   (balance error {e.energy_balance_error:.3e}, max over run {e.max_energy_balance_error:.3e})",
             f"  decoupled         Zhang {e.zhang_energy:.5g}, Minorsky {e.minorsky_energy:.5g}",
             "damage",
             f"  max penetration   {p.max_penetration:12.5g} m",
@@ -154,6 +168,7 @@ def simulate(scenario: Scenario, *, timeseries: bool = True, case_id: int = 0) -
     }
     frames = {k: v.to_pandas() for k, v in tables.items()}
     return Result(scenario=scenario, status=L.STATUS_NAMES[code], energy=frames["energy"],
-                  penetration=frames["penetration"], timeseries=frames["timeseries"], meta=meta, _tables=tables)
+                  penetration=frames["penetration"], timeseries=frames["timeseries"], meta=meta, _tables=tables,
+                  recorded=bool(timeseries))
 
 

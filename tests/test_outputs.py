@@ -113,3 +113,46 @@ def test_python_dash_m_and_version():
     assert res.returncode == 0 and collsim.__version__ in res.stdout
     res = subprocess.run([sys.executable, "-m", "collsim", "validate", str(BASE)], capture_output=True, text=True)
     assert res.returncode == 0 and "valid" in res.stdout
+
+
+def test_the_run_summary_accounts_for_every_energy_component(tmp_path):
+    """Issue #17's item: the summary left out radiation damping, sloshing and bending (80 % of the
+    available energy for the full-scale case).  Its end-of-run lines must add up to 100 % with the
+    residual, and each equal its column."""
+    import re
+
+    from click.testing import CliRunner
+
+    from collsim.cli import main
+    from helpers import SCENARIOS
+
+    res = CliRunner().invoke(main, ["run", str(SCENARIOS / "full_scale_inland_tanker.toml"), "--out",
+                                    str(tmp_path / "r"), "--no-timeseries"])
+    assert res.exit_code == 0, res.output
+    lines = res.output.split("where the available energy is at the end")[1].split("decoupled")[0].splitlines()[1:]
+    shares = {re.match(r"\s*([a-z ,]+?)\s+-?\d", ln).group(1): float(re.findall(r"(-?[\d.]+) %", ln)[0])
+              for ln in lines if "%" in ln}
+    assert set(shares) == {"plastic work", "kinetic, striking", "kinetic, struck", "radiation damping", "drag",
+                           "restoring", "sloshing", "hull bending", "residual"}
+    assert shares["sloshing"] > 5 and shares["radiation damping"] > 0.5 and shares["hull bending"] > 0.5
+    assert sum(shares.values()) == pytest.approx(100.0, abs=0.3)       # rounding of nine 0.1 % figures
+    e = pd.read_parquet(tmp_path / "r" / "energy.parquet").iloc[0]
+    total = (e.plastic_energy + e.kinetic_energy_striking + e.kinetic_energy_struck + e.radiation_damping_work_striking
+             + e.radiation_damping_work_struck + e.drag_work_striking + e.drag_work_struck + e.restoring_energy
+             + e.sloshing_energy + e.bending_energy)
+    assert total / e.available_energy == pytest.approx(1.0 - e.energy_balance_error, abs=1e-12)
+
+
+def test_no_timeseries_writes_none_and_removes_a_stale_one(tmp_path):
+    """Issue #17's item: `run --no-timeseries` wrote an empty timeseries.parquet; a run without one
+    into a folder of an earlier run left the old one beside the new tables."""
+    from click.testing import CliRunner
+
+    from collsim.cli import main
+    from helpers import BASE
+
+    out = tmp_path / "r"
+    assert CliRunner().invoke(main, ["run", str(BASE), "--out", str(out), "--quiet"]).exit_code == 0
+    assert (out / "timeseries.parquet").exists()
+    assert CliRunner().invoke(main, ["run", str(BASE), "--out", str(out), "--quiet", "--no-timeseries"]).exit_code == 0
+    assert sorted(p.name for p in out.iterdir()) == ["energy.parquet", "penetration.parquet"]

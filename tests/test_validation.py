@@ -116,6 +116,17 @@ def test_a_missing_required_table_is_named_in_one_line_in_a_scenario_and_a_sweep
     assert not (tmp_path / "o").exists() and not (tmp_path / "s").exists()
 
 
+def test_a_sweep_file_given_to_run_is_called_a_sweep_file():
+    """Issue #17's item: `collsim run SWEEP.toml` answered "base: unknown key"."""
+    from helpers import SWEEP_FILES
+
+    for args in (["run", str(SWEEP_FILES[0]), "--out", "/nonexistent/never"], ["validate", str(SWEEP_FILES[0])]):
+        res = CliRunner().invoke(main, args)
+        assert res.exit_code == 2, res.output
+        assert "this is a sweep file, not a scenario" in res.output and "collsim sweep" in res.output
+        assert "Traceback" not in res.output and len(res.output.strip().splitlines()) == 1
+
+
 def test_debug_shows_the_traceback(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text(TEXT.replace("angle = 60.0", "angle = 0.0"))

@@ -340,6 +340,9 @@ def read_toml(path: str | Path) -> dict:
 def load_scenario(path: str | Path, overrides: dict[str, Any] | None = None) -> Scenario:
     """Read and validate a scenario file (docs/formats.md); ``overrides`` set dotted keys first."""
     data = read_toml(path)
+    if "base" in data and ("sweep" in data or "striking" not in data):
+        raise ScenarioError("base", "this is a sweep file, not a scenario", str(path),
+                            f"collsim sweep {Path(path).name} --out DIR (or give a scenario file)")
     if overrides:
         data = apply_overrides(data, overrides)
     return scenario_from_dict(data)
