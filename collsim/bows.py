@@ -151,10 +151,6 @@ class FrontTable:
         return ((1 - t) * (1 - u) * M[i, j] + t * (1 - u) * M[i, j + 1] + (1 - t) * u * M[i + 1, j]
                 + t * u * M[i + 1, j + 1])
 
-    def inside(self, y, z):
-        """Within the table's (y, z) domain (outside it there is no bow)."""
-        return (np.abs(y) <= self.y_max * (1 + 1e-12)) & (z >= self.z0) & (z <= self.z_max)
-
     @functools.cached_property
     def cell_min(self) -> np.ndarray:
         """(nz − 1, ny − 1): a lower bound of F over each cell's patch (sampled 7 × 7, less 5 % of the
@@ -179,6 +175,19 @@ def _node_counts(extent_y: float, extent_z: float, h_y: float, h_z: float) -> tu
     return ny, nz
 
 
+def _stem(ship) -> tuple[float, float, float]:
+    """(ρ, tan α, ℓ) of a ``bulb_and_stem`` bow: the stem's radius, its waterlines' entrance slope
+    (from ``entrance_angle`` or through ``stem_half_breadth``) and the knuckle's rounding length."""
+    bow = ship.bow
+    rho = bow.stem_radius if bow.stem_radius is not None else STEM_RADIUS_FRACTION * ship.breadth
+    if bow.entrance_angle is not None:
+        ta = math.tan(math.radians(bow.entrance_angle))
+    else:
+        dist, hb = bow.stem_half_breadth
+        ta = (math.hypot(hb, rho) - rho) / dist
+    return rho, ta, KNUCKLE_FRACTION * max(ship.depth - bow.stem_foot[1], 1e-3)
+
+
 def bulb_and_stem_closed_form(ship):
     """(F(y, z), M(y, z), x_ref, tip) of a ``bulb_and_stem`` bow, vectorised, body frame: the closed
     form the table samples (the module docstring)."""
@@ -187,16 +196,9 @@ def bulb_and_stem_closed_form(ship):
     xt, zt = bow.tip[0], ship.z_body(bow.tip[1])
     xs, zs = bow.stem_foot[0], ship.z_body(bow.stem_foot[1])
     tr = math.tan(math.radians(bow.stem_rake))
-    rho = bow.stem_radius if bow.stem_radius is not None else STEM_RADIUS_FRACTION * ship.breadth
-    if bow.entrance_angle is not None:
-        ta = math.tan(math.radians(bow.entrance_angle))
-    else:
-        dist, hb = bow.stem_half_breadth
-        ta = (math.hypot(hb, rho) - rho) / dist
-    half = 0.5 * ship.breadth
-    h_end = (math.hypot(half, rho) - rho) / ta
+    rho, ta, knuckle = _stem(ship)
+    h_end = (math.hypot(0.5 * ship.breadth, rho) - rho) / ta
     z_deck = ship.z_body(ship.depth)
-    knuckle = KNUCKLE_FRACTION * max(z_deck - zs, 1e-3)
 
     def x_stem(z):
         t = (np.asarray(z, float) - zs) / knuckle
@@ -219,12 +221,9 @@ def _bulb_and_stem_table(ship) -> FrontTable:
     bow = ship.bow
     F_M, x_ref, tip = bulb_and_stem_closed_form(ship)
     rr = math.sqrt(bow.length / bow.c)
-    rho = bow.stem_radius if bow.stem_radius is not None else STEM_RADIUS_FRACTION * ship.breadth
+    rho, ta, knuckle = _stem(ship)
     y_max = 1.05 * max(0.5 * ship.breadth, bow.a * rr)
     z_lo, z_hi = ship.z_body(0.0), ship.z_body(ship.depth)
-    ta = (math.tan(math.radians(bow.entrance_angle)) if bow.entrance_angle is not None else
-          (math.hypot(bow.stem_half_breadth[1], rho) - rho) / bow.stem_half_breadth[0])
-    knuckle = KNUCKLE_FRACTION * max(ship.depth - bow.stem_foot[1], 1e-3)
     # nodes resolve the bulb (8 across its half-width and half-height), the stem's nose (radius of
     # curvature ρ·tan α) and the knuckle
     ny, nz = _node_counts(y_max, z_hi - z_lo, min(bow.a * rr / 8, 0.5 * rho * ta), min(bow.b * rr / 8, knuckle))
@@ -326,12 +325,15 @@ def _phi(s: Sample, x_ref: float, beta: float) -> np.ndarray:
     return math.sin(beta) * (x_ref - s.F) - math.cos(beta) * s.y
 
 
+@functools.lru_cache(maxsize=4096)
 def first_contact(ship, angle_deg: float) -> tuple[float, float, float, bool]:
     """(x, y, z) in A's body frame of the front point that touches a side at angle β first, and
-    whether that point is beyond the described bow (the case would be ``glancing_angle``)."""
+    whether that point is beyond the described bow (the case would be ``glancing_angle``); memoised
+    per ship and angle (packing, the force law and Zhang's impact all ask for it)."""
     tab, s = front_table(ship), _sample(ship)
     beta = math.radians(angle_deg)
-    y, z, _ = _best_point(tab, s, beta)
+    y0, z0, phi0 = _best_point(tab, s, beta)
+    y, z = y0, z0
     # refine on the smooth surface: maximise sin β (x_ref − F) − cos β y (Newton, few steps)
     sb, cb = math.sin(beta), math.cos(beta)
     for _ in range(6):
@@ -345,7 +347,6 @@ def first_contact(ship, angle_deg: float) -> tuple[float, float, float, bool]:
             break
         y, z = float(np.clip(y + step[0], -tab.y_max, tab.y_max)), float(np.clip(z + step[1], tab.z0, tab.z_max))
     F = float(tab.evaluate(y, z)[0])
-    y0, z0, phi0 = _best_point(tab, s, beta)
     if math.sin(beta) * (tab.x_ref - F) - math.cos(beta) * y < phi0:      # the refinement left the top
         y, z = y0, z0
         F = float(tab.evaluate(y, z)[0])
