@@ -26,6 +26,7 @@ _LAZY = {
     "load_sweep": ("collsim.design", "load_sweep"),
     "read_results": ("collsim.runner", "read_results"),
     "summarize": ("collsim.runner", "summarize"),
+    "breach_probability": ("collsim.statistics", "breach_probability"),
 }
 
 __all__ = ["__version__", "sweep", *_LAZY]

@@ -34,7 +34,8 @@ Decoupled damage: the normal energy crushes the side with the bow's own force la
 F = k_β·δ, k_β = πσ_c ab/(c sin²β), so δ = sqrt(2 E_n/k_β); the damage length is the length of the
 bulb's cut through the side at that depth along B's x, 2a·sqrt(δ/(c sin β))/sin β.  Other shapes:
 F(δ) = σ_c·A_cut(δ) from the cut of the side plane through the front, W(δ) = ∫F dδ = E_n solved for
-δ, the length of that cut along B's x (``collsim.bows``).  No sliding: the decoupled path is a
+δ, the length of that cut along B's x (``collsim.bows``).  A layered side: the same with the
+layers' pressures over depth, E(δ) = Σ p_k [W(δ − d0_k) − W(δ − d1_k)] (``collsim.sides``).  No sliding: the decoupled path is a
 straight indentation — deeper and shorter than the coupled one, as the thesis finds.
 """
 from __future__ import annotations
@@ -44,6 +45,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import sides
 
 @dataclass(frozen=True)
 class ZhangResult:
@@ -168,17 +170,24 @@ def minorsky(scenario) -> float:
 
 def decoupled_damage(scenario, normal_energy: float) -> tuple[float, float]:
     """(penetration depth, damage length) from the normal energy and the bow's own force law [m]: the
-    paraboloid's closed form, or the cut areas of a table bow's front (``collsim.bows.ForceLaw``)."""
-    bow = scenario.striking.bow
+    paraboloid's closed form, or the cut areas of a table bow's front (``collsim.bows.ForceLaw``); a
+    layered side's pressures over depth enter through ``collsim.sides.side_work``."""
+    bow, side = scenario.striking.bow, scenario.struck.side
+    sb = math.sin(math.radians(scenario.collision.angle))
     if bow.shape != "paraboloid":
         from .bows import force_law
 
         law = force_law(scenario.striking, scenario.collision.angle)
-        depth = law.depth_for(max(normal_energy, 0.0) / scenario.struck.side.crushing_strength)
+        if side.model == "homogeneous":
+            depth = law.depth_for(max(normal_energy, 0.0) / side.crushing_strength)
+        else:
+            depth = sides.depth_for(side, law.work, normal_energy)
         return depth, law.extent(depth)[0]
-    sb = math.sin(math.radians(scenario.collision.angle))
-    k_beta = scenario.oblique_stiffness
-    depth = math.sqrt(max(2.0 * normal_energy, 0.0) / k_beta)
+    if side.model == "homogeneous":
+        depth = math.sqrt(max(2.0 * normal_energy, 0.0) / scenario.oblique_stiffness)
+    else:
+        slope = sides.paraboloid_area_slope(bow, scenario.collision.angle)
+        depth = sides.depth_for(side, lambda s: 0.5 * slope * s * s, normal_energy)
     length = 2.0 * bow.a * math.sqrt(depth / (bow.c * sb)) / sb
     return depth, length
 

@@ -203,16 +203,17 @@ def check_swept_key(dotted: str, base: dict, path: str) -> tuple[str, bool]:
         node = node.get(part) if isinstance(node, dict) else None
         kind = f.metadata.get("kind")
         if kind == "nested":
-            if part in ("tanks", "waterlines"):
-                what = {"tanks": "tank", "waterlines": "waterline"}[part]
+            if part in ("tanks", "waterlines", "layers"):
+                what = {"tanks": "tank", "waterlines": "waterline", "layers": "layer"}[part]
                 if i + 1 >= len(parts) or not parts[i + 1].isdigit():
                     raise ScenarioError(path, f"{part} are swept by index", dotted,
-                                        "e.g. striking.tanks.0.filling or striking.bow.waterlines.0.z")
+                                        "e.g. striking.tanks.0.filling, striking.bow.waterlines.0.z or "
+                                        "struck.side.layers.0.pressure")
                 idx = int(parts[i + 1])
                 if not isinstance(node, list) or idx >= len(node):
                     raise ScenarioError(path, f"the base scenario has no {what} {idx} there", dotted)
                 node = node[idx]
-                cls = Tank if part == "tanks" else _sub("Waterline")
+                cls = {"tanks": Tank, "waterlines": _sub("Waterline"), "layers": _sub("Layer")}[part]
                 i += 2
                 continue
             cls = {"environment": _sub("Environment"), "striking": Ship, "struck": Ship,

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import sides
 from .bows import first_contact, force_law, front_table, table_rows
 from .checks import (check_bending_step, check_liquid_inertia, check_sloshing_step, check_stability,
                      girder_mass_per_length)
@@ -200,7 +201,7 @@ def pack_case(scenario: Scenario) -> np.ndarray:
     row[L.CP_RHO] = env.water_density
     row[L.CP_NU] = env.kinematic_viscosity
     row[L.CP_G] = env.gravity
-    row[L.CP_SIGMA] = s.crushing_strength
+    pack_side(scenario, row)
     row[L.CP_MU] = s.friction_coefficient
     row[L.CP_SPRINGBACK] = s.springback
     row[L.CP_DRAG] = float(sol.drag)
@@ -216,6 +217,31 @@ def pack_case(scenario: Scenario) -> np.ndarray:
     if sol.contact_cell is not None:
         row[L.CP_GRID_DU], row[L.CP_GRID_DW] = sol.contact_cell
     return row
+
+
+def pack_side(scenario: Scenario, row: np.ndarray) -> None:
+    """The side model's case slots (``Side.structure`` at the case's normal speed): σ_c (another side:
+    its largest layer pressure, the reference the kernel's tractions are fractions of), the layers'
+    inner depths, pressures, residual pressures, member types and platings, the breach depths of the
+    platings (+inf where there is none), and a double hull's webs and stringers."""
+    side = scenario.struck.side
+    st = side.structure(scenario.normal_speed)
+    row[L.CP_SIGMA] = st.reference_pressure
+    outer, inner = st.breach_depths
+    row[L.CP_BREACH_OUTER] = outer if outer is not None else math.inf
+    row[L.CP_BREACH_INNER] = inner if inner is not None else math.inf
+    if side.model == "homogeneous":
+        return
+    row[L.CP_LAYERS] = len(st.layers)
+    for k, (_, end, p, residual, member, plating) in enumerate(st.layers):
+        row[L.CP_LAYER_END + k] = end
+        row[L.CP_LAYER_P + k] = p
+        row[L.CP_LAYER_RESIDUAL + k] = residual
+        row[L.CP_LAYER_MEMBER + k] = member
+        row[L.CP_LAYER_PLATING + k] = plating
+    if st.members is not None:
+        (row[L.CP_WEB_Q], row[L.CP_WEB_X], row[L.CP_WEB_S], row[L.CP_STR_Q], row[L.CP_STR_Z], row[L.CP_STR_S],
+         row[L.CP_MEMBER_W]) = st.members
 
 
 #: crush-grid floor for table bows: cells at least this fraction of the table's width and height
@@ -237,8 +263,11 @@ def pack_table_bow_case(scenario: Scenario, row: np.ndarray) -> None:
     fx, fy, _, glancing = first_contact(a, col.angle)
     row[L.CP_FC_X], row[L.CP_FC_Y], row[L.CP_GLANCING] = fx, fy, float(glancing)
     law = force_law(a, col.angle)
-    sigma = scenario.struck.side.crushing_strength
-    delta = law.depth_for(minorsky(scenario) / sigma)
+    side = scenario.struck.side
+    if side.model == "homogeneous":
+        delta = law.depth_for(minorsky(scenario) / side.crushing_strength)
+    else:
+        delta = sides.depth_for(side, law.work, minorsky(scenario))
     width, height = law.extent(min(1.25 * delta, law.described_depth) if delta > 0 else law.described_depth)
     sb = math.sin(math.radians(col.angle))
     full_w, full_h = 2.0 * tab.y_max, tab.z_max - tab.z0

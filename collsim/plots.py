@@ -9,6 +9,8 @@
 """
 from __future__ import annotations
 
+import math
+
 from pathlib import Path
 
 import numpy as np
@@ -37,15 +39,7 @@ def write_plots(result, out_dir: str | Path) -> list[Path]:
     title = scn.name or "collsim run"
     paths = []
 
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    ax.plot(ts.penetration * 1e3, ts.normal_force, label="normal")
-    ax.plot(ts.penetration * 1e3, ts.tangential_force, label="tangential")
-    ax.set_xlabel("penetration [mm]")
-    ax.set_ylabel("contact force on the struck ship [N]")
-    ax.set_title(title, fontsize=9)
-    ax.grid(alpha=0.3)
-    ax.legend()
-    paths.append(_save(fig, out_dir / "force_penetration.png", plt))
+    paths.append(_force_penetration(result, ts, title, plt, out_dir))
 
     fig, axes = plt.subplots(3, 1, figsize=(6.4, 7.5), sharex=True)
     axes[0].plot(ts.t, ts.normal_force, label="normal")
@@ -98,6 +92,32 @@ def write_plots(result, out_dir: str | Path) -> list[Path]:
     ax.legend(fontsize=8)
     paths.append(_save(fig, out_dir / "penetration_path.png", plt))
     return paths
+
+
+def _force_penetration(result, ts, title, plt, out_dir: Path) -> Path:
+    """Normal and tangential force over the penetration, with each breach marked where the penetration
+    first reached the plating's depth."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    pen_mm = np.asarray(ts.penetration) * 1e3
+    ax.plot(pen_mm, ts.normal_force, label="normal")
+    ax.plot(pen_mm, ts.tangential_force, label="tangential")
+    p = result.penetration.iloc[0]
+    for which, name, marker in (("outer", "outer shell", "o"), ("inner", "inner hull", "s")):
+        flag = p[f"{which}_breach"]
+        if flag is None or not bool(flag) or (isinstance(flag, float) and math.isnan(flag)):
+            continue
+        depth = p[f"{which}_breach_penetration"] * 1e3
+        i = int(np.argmax(pen_mm >= depth))
+        ax.axvline(depth, color="grey", lw=0.8, ls=":")
+        ax.plot([depth], [np.asarray(ts.normal_force)[i]], marker, color="crimson", ms=7,
+                label=f"{name} breached, t = {p[f'{which}_breach_time']:.3g} s, "
+                      f"{p[f'{which}_breach_energy']:.3g} J")
+    ax.set_xlabel("penetration [mm]")
+    ax.set_ylabel("contact force on the struck ship [N]")
+    ax.set_title(title, fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return _save(fig, out_dir / "force_penetration.png", plt)
 
 
 def _save(fig, path: Path, plt) -> Path:

@@ -44,6 +44,7 @@ from .io import energy_table, penetration_table, write_table_atomic
 from .io.schema import cases_table
 from .kernels import layout as L
 from .pack import pack_batch
+from .statistics import PLATINGS, breach_probability
 from .design import Plan, Sweep, plan
 
 MANIFEST = "manifest.json"
@@ -323,4 +324,8 @@ def summarize(out_dir: str | Path) -> str:
             v = ok[col]
             qs = "".join(f"{x:11.4g}" for x in v.quantile(list(QUANTILES)))
             lines.append(f"{col + ' [' + unit + ']':28}{v.mean():11.4g}{qs}{v.max():11.4g}")
+    for plating in PLATINGS:
+        bp = breach_probability(df, plating)
+        if bp.cases:
+            lines.append(bp.text())
     return "\n".join(lines)

@@ -6,6 +6,7 @@
 """
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -16,6 +17,7 @@ import pandas as pd
 from . import __version__
 from .io import energy_table, penetration_table, timeseries_table, write_table_atomic
 from .kernels import layout as L
+from .kernels.layout import MEMBER_TYPES
 from .model import Scenario
 from .decoupled import decoupled_columns
 from .pack import n_steps, pack_batch
@@ -108,8 +110,8 @@ class Result:
             f"    plastic         {e.plastic_energy:12.5g}  {pct(e.plastic_energy)}",
             f"    elastic         {e.elastic_energy:12.5g}  {pct(e.elastic_energy)}",
             f"    of which friction {e.friction_work:10.5g}  {pct(e.friction_work)}",
-            f"  crushing work     {e.crushing_work:12.5g}  (σ_c × crushed volume "
-            f"{s.struck.side.crushing_strength * p.crushed_volume:.5g}: the contact's resolution check)",
+            f"  crushing work     {e.crushing_work:12.5g}  (pressure × crushed volume "
+            f"{sum(e[f'member_energy_{m}'] for m in MEMBER_TYPES):.5g}: the contact's resolution check)",
             "  where the available energy is at the end (adds up to 100 % with the residual)",
             f"    plastic work    {e.plastic_energy:12.5g}  {pct(e.plastic_energy)}",
             f"    kinetic, striking {e.kinetic_energy_striking:10.5g}  {pct(e.kinetic_energy_striking)}",
@@ -122,18 +124,35 @@ class Result:
             f"    residual        {e.energy_balance_error * avail:12.3g}  {pct(e.energy_balance_error * avail)}"
             f"   (balance error {e.energy_balance_error:.3e}, max over run {e.max_energy_balance_error:.3e})",
             f"  decoupled         Zhang {e.zhang_energy:.5g}, Minorsky {e.minorsky_energy:.5g}",
-            "damage",
-            f"  max penetration   {p.max_penetration:12.5g} m",
-            f"  crushed volume    {p.crushed_volume:12.5g} m³",
-            f"  damage box        x {p.damage_x_min:.4g} … {p.damage_x_max:.4g} m from midship "
-            f"(length {p.damage_length:.4g} m), z {p.damage_z_min:.4g} … {p.damage_z_max:.4g} m above keel",
-            f"  tip at end        x {p.tip_x_end:.4g} m, depth {p.tip_y_end:.4g} m",
-            f"  peak forces       normal {p.max_normal_force:.5g} N, tangential {p.max_tangential_force:.5g} N",
-            f"  contact duration  {p.contact_duration:.4g} s   (run ended at {p.end_time:.4g} s)",
-            f"  sliding distance  {p.sliding_distance:.4g} m",
-            f"  DP5 max error     {e.max_error_estimate:.3g}  (scaled; <= 1 means RK45 defaults would accept)",
-        ]
+            *_damage_lines(e, p, s.struck.side)]
         return "\n".join(lines)
+
+
+def _damage_lines(e, p, side) -> list[str]:
+    """The damage part of the run summary: penetration, the breach of each plating the side has, the
+    energy per member type of a layered side, the damage box, forces and the path."""
+    lines = ["damage", f"  max penetration   {p.max_penetration:12.5g} m"]
+    for which in ("outer", "inner"):
+        plating = {"outer": "outer shell", "inner": "inner hull"}[which]
+        flag = p[f"{which}_breach"]
+        if flag is None or (isinstance(flag, float) and math.isnan(flag)):
+            continue
+        lines.append(f"  {plating + ' breached':17} {'yes' if flag else 'no':>12}" + (
+            f"  at t = {p[f'{which}_breach_time']:.4g} s, penetration {p[f'{which}_breach_penetration']:.4g} m, "
+            f"deformation energy {p[f'{which}_breach_energy']:.5g} J" if flag else ""))
+    if side.model != "homogeneous":
+        lines.append("  energy per member " + ", ".join(f"{m} {e[f'member_energy_{m}']:.4g} J" for m in MEMBER_TYPES
+                                                       if e[f"member_energy_{m}"] > 0.0))
+    return lines + [
+        f"  crushed volume    {p.crushed_volume:12.5g} m³",
+        f"  damage box        x {p.damage_x_min:.4g} … {p.damage_x_max:.4g} m from midship "
+        f"(length {p.damage_length:.4g} m), z {p.damage_z_min:.4g} … {p.damage_z_max:.4g} m above keel",
+        f"  tip at end        x {p.tip_x_end:.4g} m, depth {p.tip_y_end:.4g} m",
+        f"  peak forces       normal {p.max_normal_force:.5g} N, tangential {p.max_tangential_force:.5g} N",
+        f"  contact duration  {p.contact_duration:.4g} s   (run ended at {p.end_time:.4g} s)",
+        f"  sliding distance  {p.sliding_distance:.4g} m",
+        f"  DP5 max error     {e.max_error_estimate:.3g}  (scaled; <= 1 means RK45 defaults would accept)",
+    ]
 
 
 def _meta(scenario: Scenario) -> dict:

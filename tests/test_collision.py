@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import collsim
+from collsim.kernels import layout as L
 from helpers import SCENARIO_FILES, scenario
 
 SHIPPED = SCENARIO_FILES
@@ -215,10 +216,21 @@ def test_the_midpoint_contact_is_second_order_and_the_held_force_first():
     assert err["midpoint"][1] < err["midpoint"][0] / 3 or err["midpoint"][0] < 1e-4
 
 
-@pytest.mark.parametrize("path", SHIPPED, ids=[p.stem for p in SHIPPED])
+#: a known gap (docs/model.md §4 "Side models"): a table bow pressed deep into a side whose pressure
+#: drops with depth, while the ships pitch and yaw, does less crushing work than Σ p_k·V_k of its crush
+#: history (+2.4 % at 96 elements, +2.9 % at 48; 5 → 0.4 MPa at 0.65 m: +8.6 / +7.5 % at 48 / 96; a
+#: straight quasi-static push +1.2 %, the full-scale paraboloid +0.14 %)
+LAYERED_TABLE_BOW_GAP = pytest.mark.xfail(strict=True, reason="layered side and table bow: crushing work "
+                                          "2.4 % below Σ p·V (docs/model.md §4)")
+CRUSHING_CASES = [pytest.param(p, marks=LAYERED_TABLE_BOW_GAP) if p.stem == "full_scale_layered_double_side" else p
+                  for p in SHIPPED]
+
+
+@pytest.mark.parametrize("path", CRUSHING_CASES, ids=[p.stem for p in SHIPPED])
 def test_crushing_work_equals_crushing_strength_times_crushed_volume(path):
     """The geometric check the energy balance cannot make: the work of the crushing tractions against
-    σ_c × the crushed volume recorded by the crush history, at the default step.  The force held at
+    σ_c × the crushed volume recorded by the crush history (a layered side: Σ p_k × the volume
+    crushed in layer k), at the default step.  The force held at
     the step's start does 1.7–6.4 % less work than the volume it crushes (1.7 % for the full-scale
     bulb-and-stem case with its 90 steps of contact); the midpoint force closes it to the contact's
     spatial resolution (second order in the element size: 0.4–1.4 % at the default 48 elements,
@@ -227,7 +239,13 @@ def test_crushing_work_equals_crushing_strength_times_crushed_volume(path):
     scn = collsim.load_scenario(path).replace(**{"solver.contact_elements": 96})
     for mode, tol in (("midpoint", 0.005), ("step", None)):
         res = collsim.simulate(scn.replace(**{"solver.contact_update": mode}), timeseries=False)
-        sv = scn.struck.side.crushing_strength * res.penetration.iloc[0].crushed_volume
+        e = res.energy.iloc[0]
+        members = sum(e[f"member_energy_{m}"] for m in L.MEMBER_TYPES)
+        if scn.struck.side.model == "homogeneous":
+            sv = scn.struck.side.crushing_strength * res.penetration.iloc[0].crushed_volume
+            assert members == pytest.approx(sv, rel=1e-12)
+        else:                                   # a layered side: Σ p_k·V_k (tests/test_sides.py)
+            sv = members
         ratio = res.energy.iloc[0].crushing_work / sv - 1
         if tol is not None:
             assert abs(ratio) < tol

@@ -8,7 +8,7 @@ import sys
 import pytest
 
 from collsim.io import ENERGY_COLUMNS, PENETRATION_COLUMNS
-from collsim.model import Bow, Collision, Environment, HullGirder, Ship, Side, Solver, Tank
+from collsim.model import Bow, Collision, Environment, HullGirder, Layer, Ship, Side, Solver, Tank
 from helpers import ROOT, SCENARIO_FILES, SWEEP_FILES
 
 README = (ROOT / "README.md").read_text()
@@ -17,7 +17,7 @@ FORMATS = DOCS["formats.md"]
 OUTPUTS = DOCS["outputs.md"]
 
 
-@pytest.mark.parametrize("cls", [Environment, Ship, Bow, Side, Tank, HullGirder, Collision, Solver])
+@pytest.mark.parametrize("cls", [Environment, Ship, Bow, Side, Layer, Tank, HullGirder, Collision, Solver])
 def test_every_scenario_key_is_documented(cls):
     for f in dataclasses.fields(cls):
         if f.metadata.get("kind") == "key":

@@ -5,7 +5,8 @@
     python tools/results_snapshot.py check DIR     run them again and compare bit for bit
 
 For refactors that must not change a number: take a snapshot before, check after.  Tables are
-compared exactly (NaN equal to NaN); the provenance metadata (version, hashes) is not compared.
+compared exactly (NaN equal to NaN); the provenance metadata (version, hashes) is not compared, nor are
+columns added since the snapshot (they are listed).
 """
 from __future__ import annotations
 
@@ -53,6 +54,10 @@ def main(argv: list[str]) -> int:
             print(f"NEW {k}: not in the snapshot (a scenario added since)")
             continue
         ref = pd.read_pickle(folder / f"{k}.pkl")
+        added = [c for c in df.columns if c not in ref.columns]
+        if added and set(ref.columns) <= set(df.columns):
+            print(f"{k}: {len(added)} new columns not compared ({', '.join(added[:4])}{', …' if len(added) > 4 else ''})")
+            df = df[list(ref.columns)]
         try:
             pd.testing.assert_frame_equal(df, ref, check_exact=True)
         except AssertionError as exc:

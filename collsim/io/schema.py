@@ -37,7 +37,11 @@ ENERGY_COLUMNS = [
      "maximum DP5 embedded error norm per step, scaled by 1e-6 + 1e-3|y| (<= 1: RK45 would accept)"),
     ("max_sloshing_wave_ratio", L.OUT_MAX_WAVE, "1",
      "largest sloshing wall elevation / tank freeboard over the run (> 1: status sloshing_roof)"),
-]
+] + [(f"member_energy_{m}", L.OUT_MEMBER_E + k, "J",
+      f"Σ pressure × crushed volume of the side's layers of member type {m} (a ruptured plating: its pressure "
+      "up to the breach, its residual pressure after; a homogeneous side: all in 'other', crushing_strength × "
+      "crushed_volume); their sum equals crushing_work when the integration is exact")
+     for k, m in enumerate(L.MEMBER_TYPES)]
 
 #: decoupled estimates beside the coupled ones (computed in closed form by collsim.decoupled)
 DECOUPLED_COLUMNS = [
@@ -62,7 +66,18 @@ PENETRATION_COLUMNS = [
     ("max_bending_deflection", L.OUT_MAX_BEND, "m", "largest hull-girder deflection of B at the contact point"),
     ("crushed_volume", L.OUT_CRUSHED_VOLUME, "m3",
      "side material the bow passed through (from the crush history), what energy–volume methods use"),
-]
+] + [col for k, (which, plating) in enumerate((("outer", "outer shell"), ("inner", "inner hull"))) for col in (
+    (f"{which}_breach", L.OUT_BREACH + k, "1",
+     f"true if the {plating} was breached (the penetration reached its rupture depth); null if the side has no "
+     f"{plating} that can rupture"),
+    (f"{which}_breach_time", L.OUT_BREACH_T + k, "s", f"time of the {plating}'s breach (null: not breached)"),
+    (f"{which}_breach_penetration", L.OUT_BREACH_PEN + k, "m", f"penetration at the {plating}'s breach"),
+    (f"{which}_breach_energy", L.OUT_BREACH_E + k, "J", f"deformation energy at the {plating}'s breach"))]
+
+#: columns stored as nullable booleans (the kernel's 1.0 / 0.0 / NaN)
+BOOL_COLUMNS = frozenset(("outer_breach", "inner_breach"))
+#: float columns where NaN means "does not apply" and is stored as null
+NULL_COLUMNS = frozenset(n for n, *_ in PENETRATION_COLUMNS if n.startswith(("outer_breach_", "inner_breach_")))
 
 PATH_COLUMNS = [
     ("path_x", "m", f"tip path in B's frame, x from midship, {L.PATH_N} points uniform in time over the contact"),
@@ -125,7 +140,8 @@ def energy_schema() -> pa.Schema:
 
 
 def penetration_schema() -> pa.Schema:
-    return pa.schema(COMMON_FIELDS + [_field(n, u, d) for n, _, u, d in PENETRATION_COLUMNS]
+    return pa.schema(COMMON_FIELDS + [_field(n, u, d, pa.bool_() if n in BOOL_COLUMNS else pa.float64())
+                                      for n, _, u, d in PENETRATION_COLUMNS]
                      + [_field(n, u, d, pa.list_(pa.float64())) for n, u, d in PATH_COLUMNS])
 
 
@@ -151,9 +167,19 @@ def energy_table(case_id, status, out, decoupled, meta) -> pa.Table:
     return pa.Table.from_arrays(cols, schema=energy_schema().with_metadata(provenance(meta)))
 
 
+def _column(name: str, values: np.ndarray) -> pa.Array:
+    """A result column from its float slot: booleans and "does not apply" floats with NaN as null."""
+    values = np.ascontiguousarray(values)
+    if name in BOOL_COLUMNS:
+        return pa.array(values == 1.0, pa.bool_(), mask=np.isnan(values))
+    if name in NULL_COLUMNS:
+        return pa.array(values, mask=np.isnan(values))
+    return pa.array(values)
+
+
 def penetration_table(case_id, status, out, path, meta) -> pa.Table:
     cols = [pa.array(np.asarray(case_id, dtype=np.int64)), pa.array(status_names(status), pa.string())]
-    cols += [pa.array(out[:, slot]) for _, slot, _, _ in PENETRATION_COLUMNS]
+    cols += [_column(name, out[:, slot]) for name, slot, _, _ in PENETRATION_COLUMNS]
     n, k = path.shape[0], path.shape[1]
     offsets = pa.array(np.arange(0, (n + 1) * k, k, dtype=np.int32))
     cols += [pa.ListArray.from_arrays(offsets, pa.array(np.ascontiguousarray(path[:, :, 0]).ravel())),

@@ -61,7 +61,11 @@ from .layout import (BOW_TABLE, SH_BOW_TAB, CP_FC_X, CP_FC_Y, CP_GLANCING, CP_GR
                      W_CRUSH, W_DRAG_A, W_DRAG_B, W_FRICTION, W_RAD_A, W_RAD_B, W_REST_A, W_REST_B, W_SLOSH,
                      WK_MOM_A, WK_MOM_B, WK_RAD_A, WK_RAD_B, WK_REST_A, WK_REST_B, WK_SLO_A, WK_SLO_B, WK_TOT_A,
                      WK_TOT_B)
+from .layout import (CP_BREACH_INNER, CP_BREACH_OUTER, OUT_BREACH, OUT_BREACH_E, OUT_BREACH_PEN, OUT_BREACH_T,
+                     TR_BREACH_E, TR_BREACH_T, TR_PEN_PREV, TR_TE_PREV, TR_W_PREV)
 from .radiation import memory_force, ss_memory_force, ss_memory_rhs
+from .sides import member_energies
+from .layout import CP_LAYERS
 from .rigid_body import kinetic_energy, ship_rhs, ship_rotation, wrench_power
 
 
@@ -415,6 +419,25 @@ def track(trk, hist, t, diag, y):
 
 
 @jit
+def track_breach(trk, cp, diag, te, we):
+    """Outer-shell and inner-hull breach: the first evaluation at which the penetration reaches a
+    plating's breach depth (CP_BREACH_*), its time and the cumulative contact work then interpolated
+    linearly from the previous evaluation (``te``, ``we``: this evaluation's time and contact work).
+    The rupture's effect on the layer's pressure is the contact's (``collsim.kernels.sides.rupture_begin``)."""
+    pen = diag[CD_PEN]
+    for k in range(2):
+        depth = cp[CP_BREACH_OUTER] if k == 0 else cp[CP_BREACH_INNER]
+        if pen >= depth and math.isnan(trk[TR_BREACH_T + k]):
+            prev = trk[TR_PEN_PREV]
+            frac = (depth - prev) / (pen - prev) if pen > prev and math.isfinite(prev) else 1.0
+            trk[TR_BREACH_T + k] = trk[TR_TE_PREV] + frac * (te - trk[TR_TE_PREV])
+            trk[TR_BREACH_E + k] = trk[TR_W_PREV] + frac * (we - trk[TR_W_PREV])
+    trk[TR_PEN_PREV] = pen
+    trk[TR_TE_PREV] = te
+    trk[TR_W_PREV] = we
+
+
+@jit
 def step_status(trk, diag, y, cp, n, n_max):
     """The status that ends the run after this evaluation, or −1 to go on (physical limits, then the
     end of contact, then the duration)."""
@@ -468,6 +491,10 @@ def integrate(y, yev, stages, case, mem, vh, ws, trk, hist, ts):
         t = n * dt
         evaluate_held(n, y, yev, K[N_STAGES - 1], midpoint, case, mem, vh, ws)
         track(trk, hist, t, diag, y)
+        if midpoint:
+            track_breach(trk, cp, diag, t + 0.5 * dt, yev[W_CONTACT])
+        else:
+            track_breach(trk, cp, diag, t, y[W_CONTACT])
         bal = _energy_balance(y, sa, sb, osc, trk[TR_E0])
         trk[TR_MAX_BAL] = max(trk[TR_MAX_BAL], abs(bal))
         wave = max(max_wave_ratio(osc, sa, y, o_osc_a), max_wave_ratio(osc, sb, y, o_osc_b))
@@ -560,6 +587,19 @@ def write_damage(out, path, trk, hist, dt):
 
 
 @jit
+def write_breach(out, trk, cp):
+    """Per plating (outer shell, inner hull): breached 1/0 (NaN: the side has no such plating), and the
+    time, penetration (its breach depth) and deformation energy at the breach (NaN: none)."""
+    for k in range(2):
+        depth = cp[CP_BREACH_OUTER] if k == 0 else cp[CP_BREACH_INNER]
+        hit = not math.isnan(trk[TR_BREACH_T + k])
+        out[OUT_BREACH + k] = math.nan if not math.isfinite(depth) else (1.0 if hit else 0.0)
+        out[OUT_BREACH_T + k] = trk[TR_BREACH_T + k]
+        out[OUT_BREACH_PEN + k] = depth if hit else math.nan
+        out[OUT_BREACH_E + k] = trk[TR_BREACH_E + k]
+
+
+@jit
 def new_tracker():
     """A run tracker (TR_* slots) with its maxima and extents at their neutral values."""
     trk = np.zeros(N_TR)
@@ -568,6 +608,10 @@ def new_tracker():
     trk[TR_XMAX] = -math.inf
     trk[TR_ZMIN] = math.inf
     trk[TR_ZMAX] = -math.inf
+    trk[TR_PEN_PREV] = -math.inf
+    for k in range(2):
+        trk[TR_BREACH_T + k] = math.nan
+        trk[TR_BREACH_E + k] = math.nan
     return trk
 
 
@@ -600,7 +644,7 @@ def simulate_case(sa, sb, cp, osc, mem, ss, bw, out, path, ts):
     gg = np.zeros(N_GRID)
     initial_state(sa, sb, cp, y)
     nu, nw = grid_geometry(sa, sb, cp, gg)
-    grid = np.full((nu, nw), VIRGIN)
+    grid = np.full((nu, nw, 2 if cp[CP_LAYERS] > 0.0 else 1), VIRGIN)
     ws = (gg, grid, np.zeros(N_HELD), np.zeros(N_DIAG), np.zeros((N_ROT, 3, 3)),
           contact_scratch(sa, bw), np.zeros(N_WK))
     case = (sa, sb, cp, osc, ss)
@@ -612,6 +656,8 @@ def simulate_case(sa, sb, cp, osc, mem, ss, bw, out, path, ts):
     status, t, n_done = integrate(y, np.zeros(n_state), stages, case, mem, vh, ws, trk, hist, ts)
     status = write_energies(out, y, case, trk, status)
     out[OUT_CRUSHED_VOLUME] = crushed_volume(gg, grid)
+    member_energies(gg, grid, cp, ws[5], sb, out)
+    write_breach(out, trk, cp)
     write_damage(out, path, trk, hist, cp[CP_DT])
     out[OUT_END_TIME] = t
     out[OUT_N_STEPS] = n_done

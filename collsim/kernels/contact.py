@@ -17,7 +17,7 @@ bulb's axis at t = 0 (``d0``) and laid out on the plane normal to it::
           |  |  |##|##|  |      ## = columns under the bulb's current footprint
           |  +--+--+--+--+           (only the bounding box of the immersed cap is visited)
           |  |##|##|##|##|
-          +-----------------> e1        grid[i, j] = deepest depth (normal to the side) that the
+          +-----------------> e1        grid[i, j, 0] = deepest depth (normal to the side) that the
                                         bulb's front face ever reached in column (i, j)
 
 Each column meets the bulb's front face once (it is a graph over the plane normal to its axis, as
@@ -61,8 +61,9 @@ Structure (one evaluation)::
                          coverage, advancing_fraction, traction_parts, friction, accumulate
       write_contact      wrenches on both ships (held slots) and diagnostics (CD_*)
 
-A new bow shape replaces face_point and the deepest-point/immersed-radius closed forms; a new side
-model replaces traction_parts.
+A new bow shape replaces face_point and the deepest-point/immersed-radius closed forms; a side model
+gives traction_parts its crushing coverage (a layered side's mean pressure over the element,
+``collsim.kernels.sides``) and its springback pressure.
 """
 
 import math
@@ -71,11 +72,13 @@ import numba
 
 from ._jit import jit
 from .complementary import mode_shape
+from .sides import depth_share, layer_pressure, layer_volumes, mean_pressure, member_pressure, rupture_begin, rupture_end
 from .fronts import edge_fraction, face_point_table, grid_box, table_deepest, table_footprint, table_heights
 from .layout import (BOW_TABLE, BT_XREF, CS_BEYOND, CS_DOFF, CS_TABLE, CS_PEN, SH_BOW_SHAPE, N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
                      CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VISITED,
-                     CD_VN, CP_DT, CP_MU, CP_SIGMA, CP_SPEED, CP_SPRINGBACK, CS_ACTIVE, CS_ALPHA, CS_CF, CS_CM,
-                     CS_COSA, CS_D0, CS_DA, CS_DEPTH_O, CS_DN, CS_E1, CS_E2, CS_F, CS_FF, CS_FM, CS_M, CS_NA,
+                     CD_VN, CP_BREACH_OUTER, CP_DT, CP_LAYERS, CP_MEMBER_W, CP_MIDPOINT_CONTACT, CP_MU, CP_STR_Q, CP_WEB_Q,
+                     CS_LAYER_TMP, CS_LAYER_V0, MAX_LAYERS, CP_SIGMA, CP_SPEED, CP_SPRINGBACK, CS_ACTIVE, CS_ALPHA, CS_CF, CS_CM,
+                     CS_COSA, CS_D0, CS_DA, CS_RUPTURED, CS_DEPTH_O, CS_DN, CS_E1, CS_E2, CS_F, CS_FF, CS_FM, CS_M, CS_NA,
                      CS_NCX, CS_H11, CS_H22, CS_IA2, CS_IB2, CS_NE1, CS_NE2, CS_NSUM, CS_OB, CS_Q0, CS_QM, CS_RABT, CS_RHO, CS_RM, CS_T, CS_U0,
                      CS_VB, CS_W, CS_XMAX, CS_XMIN, CS_ZMAX, CS_ZMIN, GG_D0, GG_DU, GG_DW, GG_E1, GG_E2, GG_N,
                      GG_O, GG_PHI_C, GG_PLANE, GG_U0, GG_W0, GG_Z_DECK, GG_Z_KEEL, HF_CONTACT_A,
@@ -282,7 +285,7 @@ def coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table):
     """Fraction of the element below the side plane, from its depth range over the cell and the cell-mean
     depth of the curved face (second order).  G = (1, G_y, G_z) is the front's gradient, H (h_yy, h_yz,
     h_zz) its Hessian and gss = dᵀHd.  Returns (cov, s_u, s_w, s_uu, s_ww): the face's slope and
-    curvature along the column per unit u and w."""
+    curvature along the column per unit u and w, then the cell-mean depth and the depth range ε."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
      gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
@@ -301,12 +304,13 @@ def coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table):
         gws += hyz * (e21 * da2 + e22 * da1)
     suu = -(guu + 2.0 * gus * su + gss * su * su) / sq
     sww = -(gww + 2.0 * gws * sw + gss * sw * sw) / sq
+    dm = depth + cosa * (suu * du * du + sww * dw * dw) / 24.0
     if eps > 0.0:
-        cov = 0.5 + (depth + cosa * (suu * du * du + sww * dw * dw) / 24.0) / eps
+        cov = 0.5 + dm / eps
         cov = min(max(cov, 0.0), 1.0)
     else:
         cov = 1.0 if depth > 0.0 else 0.0
-    return cov, su, sw, suu, sww
+    return cov, su, sw, suu, sww, dm, eps
 
 
 @jit(inline="always")
@@ -338,10 +342,12 @@ def advancing_fraction(fr, su, sw, inx, iny, inz, gnorm, vn, vtx, vty, vtz, hyy,
 
 
 @jit(inline="always")
-def traction_parts(fr, cov, adv, gap, suu, sww):
-    """The side's answer at one element (homogeneous foam of strength σ_c): the fractions of σ_c that
-    crush (the advancing part at the crushing front) and that spring back elastically,
-    σ_c·max(0, 1 − gap/springback).  "At the front": depth >= recorded depth, or behind it by no more
+def traction_parts(fr, cov, cov_load, el, adv, gap, suu, sww):
+    """The side's answer at one element, as fractions of σ_c (CP_SIGMA): the part that crushes (the
+    advancing part at the crushing front, at the coverage ``cov_load`` — a layered side's mean pressure
+    over the element / σ_c, a homogeneous side's ``cov``) and the part that springs back elastically,
+    cov·el·max(0, 1 − gap/springback) (``el``: the pressure of the layer the column was crushed to /
+    σ_c, 1 for a homogeneous side).  "At the front": depth >= recorded depth, or behind it by no more
     than a cell whose centre has just passed the crest of the face (the depth deficit of a curved face
     half a cell past its crest, ⅛·|δ''|·Δ²).  Returns (m_crush, m_el, front)."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
@@ -354,8 +360,8 @@ def traction_parts(fr, cov, adv, gap, suu, sww):
     dcell = 0.125 * abs(cosa) * (abs(suu) * du * du + abs(sww) * dw * dw)
     front = gap <= dcell
     if front:
-        return cov * adv, cov * (1.0 - adv) * elastic, True
-    return 0.0, cov * elastic, False
+        return cov_load * adv, cov * el * (1.0 - adv) * elastic, True
+    return 0.0, cov * el * elastic, False
 
 
 @jit(inline="always")
@@ -425,11 +431,14 @@ def front_point(fr, bw, uc, wc, table):
 
 
 @jit(inline="always")
-def column_element(i, j, fr, bw, table):
+def column_element(i, j, fr, bw, cp, table, layered):
     """The element of column (i, j): where the bow's front meets the column and how much of the cell
     lies below the side plane.  Returns (found, depth, cov, s, sq, qx, qy, qz − z_t, pz, s_u, s_w,
-    s_uu, s_ww, G_y, G_z, h_yy, h_yz, h_zz, dz_lo, dz_hi) (the last two: :func:`front_point`); ``found`` is False without a face on the described bow
-    between keel and deck, and then cov is −1 if the front beyond the described bow is in the side."""
+    s_uu, s_ww, G_y, G_z, h_yy, h_yz, h_zz, dz_lo, dz_hi, cov_load) (dz_lo, dz_hi: :func:`front_point`;
+    cov_load: the crushing coverage, :func:`traction_parts`; eps: the element's depth range over the cell);
+    ``found`` is False without a face on the
+    described bow between keel and deck, and then cov is −1 if the front beyond the described bow is in
+    the side."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
      gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
@@ -445,17 +454,29 @@ def column_element(i, j, fr, bw, table):
             beyond = (found and margin < 0.0 and edge > 0.0 and z_keel <= pz <= z_deck
                       and depth_o + uc * ne1 + wc * ne2 + s * cosa > 0.0)
         return (False, 0.0, -1.0 if beyond else 0.0, s, sq, qx, qy, qzr, pz, 0.0, 0.0, 0.0, 0.0, Gy, Gz, hyy,
-                hyz, hzz, dz_lo, dz_hi)
+                hyz, hzz, dz_lo, dz_hi, 0.0, 0.0)
     depth = depth_o + uc * ne1 + wc * ne2 + s * cosa
-    cov, su, sw, suu, sww = coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table)
+    cov, su, sw, suu, sww, dm, eps = coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table)
+    cov_load = cov
+    if layered:
+        p = mean_pressure(cp, bw, int(cp[CP_LAYERS]), dm, eps)
+        if cp[CP_WEB_Q] > 0.0 or cp[CP_STR_Q] > 0.0:
+            share = depth_share(dm, eps, cp[CP_MEMBER_W])
+            if share > 0.0:
+                p += share * member_pressure(cp, gox + uc * ge1x + wc * ge2x + s * gd0x + lcg_b, pz + kg_b,
+                                             0.5 * (abs(ge1x) * du + abs(ge2x) * dw),
+                                             0.5 * (abs(ge1z) * du + abs(ge2z) * dw))
+        cov_load = p / sigma
     if table and edge < 1.0:
         cov *= edge
-    return True, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz, dz_lo, dz_hi
+        cov_load *= edge
+    return (True, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz, dz_lo, dz_hi, cov_load,
+            eps)
 
 
 @jit(inline="always")
-def element_load(i, j, fr, vreg, dold, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz,
-                 table):
+def element_load(i, j, fr, vreg, dold, depth, cov, cov_load, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy,
+                 hyz, hzz, bw, cp, table, layered):
     """Tractions on a covered element whose column was crushed to ``dold`` before.  Returns (loaded,
     crushing with damage, N·|S| share, the face point q (3), the element's force (3), its friction part
     (3), its crushing part (3), the extents x_lo, x_hi, z_lo, z_hi (B frame) of its crushed part
@@ -475,7 +496,15 @@ def element_load(i, j, fr, vreg, dold, depth, cov, s, sq, qx, qy, qzr, pz, su, s
     vn = vx * inx + vy * iny + vz * inz
     adv = advancing_fraction(fr, su, sw, inx, iny, inz, gnorm, vn, vx - vn * inx, vy - vn * iny, vz - vn * inz,
                              hyy, hyz, hzz, table)
-    m_crush, m_el, front = traction_parts(fr, cov, adv, dold - depth, suu, sww)
+    el = 1.0
+    if layered:
+        p_el = layer_pressure(cp, bw, int(cp[CP_LAYERS]), dold)
+        if (cp[CP_WEB_Q] > 0.0 or cp[CP_STR_Q] > 0.0) and 0.0 < dold <= cp[CP_MEMBER_W]:
+            p_el += member_pressure(cp, gox + (u0 + (i + 0.5) * du) * ge1x + (w0 + (j + 0.5) * dw) * ge2x + s * gd0x
+                                    + lcg_b, pz + kg_b,
+                                    0.5 * (abs(ge1x) * du + abs(ge2x) * dw), 0.5 * (abs(ge1z) * du + abs(ge2z) * dw))
+        el = p_el / sigma
+    m_crush, m_el, front = traction_parts(fr, cov, cov_load, el, adv, dold - depth, suu, sww)
     m = m_crush + m_el
     if m <= 0.0:
         return NO_ELEMENT
@@ -550,10 +579,13 @@ def _accumulate(Fx, Fy, Fz, Mx, My, Mz, qx, qy, qz, fx, fy, fz):
 
 
 @jit
-def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, table):
+def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, cp, table, layered):
     """Σ over the columns of the footprint: forces and their moments about A's COG (total, friction,
-    crushing), the normal-force sum, loaded elements and the damage extents, into the CS_* slots."""
+    crushing), the normal-force sum, loaded elements and the damage extents, into the CS_* slots.
+    ``table`` (a table bow) and ``layered`` (a layered side) are compile-time literals: one loop per
+    combination, the homogeneous paraboloid's free of the others' work."""
     numba.literally(table)
+    numba.literally(layered)
     Fx = Fy = Fz = Mx = My = Mz = 0.0
     fFx = fFy = fFz = fMx = fMy = fMz = 0.0
     cFx = cFy = cFz = cMx = cMy = cMz = 0.0
@@ -564,19 +596,21 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, table):
     for i in range(i0, i1):
         for j in range(j0, j1):
             (found, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz,
-             hzz, dz_lo, dz_hi) = column_element(i, j, fr, bw, table)
+             hzz, dz_lo, dz_hi, cov_load, eps) = column_element(i, j, fr, bw, cp, table, layered)
             if not found:
                 if table and cov < 0.0:
                     beyond += 1
                 continue
-            dold = grid[i, j]
+            dold = grid[i, j, 0]
             if update and depth > dold:
-                grid[i, j] = depth                # the crush history
+                grid[i, j, 0] = depth             # the crush history
+                if layered:
+                    grid[i, j, 1] = eps           # and the depth range over the cell (the layers' volumes)
             if cov <= 0.0:
                 continue
             (loaded, damaged, dn, qx, qy, qz, fx, fy, fz, ftx, fty, ftz, cfx, cfy, cfz, xlo, xhi, zlo, zhi,
-             m_crush, pzk) = element_load(i, j, fr, vreg, dold, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz,
-                               hyy, hyz, hzz, table)
+             m_crush, pzk) = element_load(i, j, fr, vreg, dold, depth, cov, cov_load, s, sq, qx, qy, qzr, pz, su, sw,
+                                          suu, sww, Gy, Gz, hyy, hyz, hzz, bw, cp, table, layered)
             if not loaded:
                 continue
             nsum += dn
@@ -606,6 +640,20 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, table):
     cs[CS_XMAX] = xmax
     cs[CS_ZMIN] = zmin
     cs[CS_ZMAX] = zmax
+
+
+@jit
+def integrate_columns(i0, i1, j0, j1, grid, update, vreg, fr, cs, cp, table, layered):
+    """:func:`integrate_footprint` compiled for the bow shape and the side model (literal arguments)."""
+    if table:
+        if layered:
+            integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, cs, cs, cp, True, True)
+        else:
+            integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, cs, cs, cp, True, False)
+    elif layered:
+        integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, cs, cs, cp, False, True)
+    else:
+        integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, cs, cs, cp, False, False)
 
 
 @jit(inline="always")
@@ -645,15 +693,22 @@ def contact_eval(y, case, ws, update):
         rstar = immersed_radius(sa, cs)
         if rstar > 0.0:
             i0, i1, j0, j1, grid_out = footprint_box(sa, gg, Rs[R_BA], cs, rstar)
+    rupturing = False
+    r0, r1 = cs[CS_RUPTURED], cs[CS_RUPTURED + 1]
+    if update and cp[CP_LAYERS] > 0.0 and (r0 < 1.0 or r1 < 1.0) and cp[CP_BREACH_OUTER] < math.inf:
+        pen, vn = penetration_and_speed(sa, cs)
+        rupturing = rupture_begin(cp, cs, pen, vn, cp[CP_MIDPOINT_CONTACT] > 0.5)
+        if rupturing:
+            layer_volumes(gg, grid, cp, cs, CS_LAYER_V0)
     if i1 > i0 and j1 > j0:
         visited = (i1 - i0) * (j1 - j0)
         fr = load_frame(sa, sb, cp, gg, cs)
-        if sa[SH_BOW_SHAPE] == BOW_TABLE:        # one compiled loop per shape (a literal argument)
-            integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, cs, cs, True)
-        else:
-            integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, cs, cs, False)
+        integrate_columns(i0, i1, j0, j1, grid, update, vreg, fr, cs, cp, sa[SH_BOW_SHAPE] == BOW_TABLE,
+                          cp[CP_LAYERS] > 0.0)
         if sa[SH_BOW_SHAPE] == BOW_TABLE and cs[CS_BEYOND] > 0.0:
             overrun = True
+    if rupturing:
+        rupture_end(cp, gg, grid, cs, r0, r1, cp[CP_MIDPOINT_CONTACT] > 0.5, cs[CS_LAYER_TMP:CS_LAYER_TMP + MAX_LAYERS])
     write_contact(sa, sb, gg, Rs[R_BA], cs, held, diag, grid_out, visited, overrun)
 
 
@@ -687,12 +742,10 @@ def write_contact(sa, sb, gg, RBA, cs, held, diag, grid_out, visited, overrun):
         diag[CD_MX + k] = held[HF_CONTACT_B + 3 + k]
     xt, zt = sa[SH_TIP_X], sa[SH_TIP_Z]
     d0 = cs[CS_D0]
-    if sa[SH_BOW_SHAPE] == BOW_TABLE:
-        diag[CD_PEN] = cs[CS_PEN]
-    else:
-        rho, ncx, rm = cs[CS_RHO], cs[CS_NCX], cs[CS_RM]
+    diag[CD_PEN], diag[CD_VN] = penetration_and_speed(sa, cs)
+    if sa[SH_BOW_SHAPE] != BOW_TABLE:
+        rho, ncx = cs[CS_RHO], cs[CS_NCX]
         rrim = math.sqrt(sa[SH_BOW_LEN] / sa[SH_BOW_C])
-        diag[CD_PEN] = d0 - ncx * rm * rm + rho * rm
         overrun = (d0 - ncx * rrim * rrim + rho * rrim) > 0.0
     diag[CD_TIP_X] = RBA[0, 0] * xt + RBA[0, 2] * zt + cs[CS_T] + sb[SH_LCG]
     diag[CD_TIP_Y] = d0                        # relative to the (deflected) side
@@ -705,15 +758,26 @@ def write_contact(sa, sb, gg, RBA, cs, held, diag, grid_out, visited, overrun):
     diag[CD_DX_MAX] = cs[CS_XMAX]
     diag[CD_DZ_MIN] = cs[CS_ZMIN]
     diag[CD_DZ_MAX] = cs[CS_ZMAX]
+    diag[CD_QX] = cs[CS_QM]
+    diag[CD_QX + 1] = cs[CS_QM + 1]
+    diag[CD_QX + 2] = cs[CS_QM + 2]
+
+
+@jit
+def penetration_and_speed(sa, cs):
+    """The deepest bow point's depth below the side plane [m] and its normal approach speed [m/s]
+    (+ = inwards), from the evaluation's frame (:func:`contact_frame`)."""
+    if sa[SH_BOW_SHAPE] == BOW_TABLE:
+        pen = cs[CS_PEN]
+    else:
+        rm = cs[CS_RM]
+        pen = cs[CS_D0] - cs[CS_NCX] * rm * rm + cs[CS_RHO] * rm
     qmx, qmy, qmz = cs[CS_QM], cs[CS_QM + 1], cs[CS_QM + 2]
     Wx, Wy, Wz = cs[CS_W], cs[CS_W + 1], cs[CS_W + 2]
     vmx = cs[CS_U0] + Wy * qmz - Wz * qmy
     vmy = cs[CS_U0 + 1] + Wz * qmx - Wx * qmz
     vmz = cs[CS_U0 + 2] + Wx * qmy - Wy * qmx
-    diag[CD_VN] = vmx * cs[CS_NA] + vmy * cs[CS_NA + 1] + vmz * cs[CS_NA + 2]
-    diag[CD_QX] = qmx
-    diag[CD_QX + 1] = qmy
-    diag[CD_QX + 2] = qmz
+    return pen, vmx * cs[CS_NA] + vmy * cs[CS_NA + 1] + vmz * cs[CS_NA + 2]
 
 
 @jit
@@ -736,8 +800,8 @@ def crushed_volume(gg, grid):
     acc = 0.0
     for i in range(grid.shape[0]):
         for j in range(grid.shape[1]):
-            if grid[i, j] > 0.0:
-                acc += grid[i, j]
+            if grid[i, j, 0] > 0.0:
+                acc += grid[i, j, 0]
     return acc * gg[GG_DU] * gg[GG_DW] / cosa
 
 

@@ -103,6 +103,13 @@ OS_FREEBOARD = _s.take()    # tank height − water depth [m]
 OS_GROUP = _s.take()        # tank·2 + direction: the modes whose wall elevations add up
 N_OSC = _s.n
 
+# ---------------------------------------------------------------- side models
+#: most layers a layered side may have (they travel in the case row)
+MAX_LAYERS = 16
+#: member types a layer's crushing energy is reported under (energy table: member_energy_<type>)
+MEMBER_TYPES = ("outer_shell", "web_frames", "stringers", "inner_hull", "other")
+N_MEMBERS = len(MEMBER_TYPES)
+
 # ---------------------------------------------------------------- case table
 _s = _Slots()
 CP_SPEED = _s.take()        # A's initial surge speed [m/s]
@@ -133,6 +140,21 @@ CP_GRID_DW = _s.take()
 CP_GRID_HU = _s.take()      # table bows: crush-grid half extents along e1 and e2 [m]
 CP_GRID_HW = _s.take()
 CP_GRID_ZA = _s.take()      # table bows: A body z of the grid's centre line [m]
+CP_LAYERS = _s.take()       # layers of a layered side (0: homogeneous, crushing strength CP_SIGMA)
+CP_LAYER_END = _s.take(MAX_LAYERS)     # layer k fills the depths CP_LAYER_END[k − 1] (0 for k = 0) … [k] [m]
+CP_LAYER_P = _s.take(MAX_LAYERS)       # its crushing pressure [Pa]
+CP_LAYER_MEMBER = _s.take(MAX_LAYERS)  # its member type (index into MEMBER_TYPES)
+CP_LAYER_RESIDUAL = _s.take(MAX_LAYERS)  # its pressure once its plating has ruptured [Pa] (= CP_LAYER_P if none)
+CP_LAYER_PLATING = _s.take(MAX_LAYERS)  # the plating it belongs to: 0 the outer shell, 1 the inner hull, −1 none
+CP_WEB_Q = _s.take()        # double hull: web frames' crushing force per unit length of their cut [N/m] (0: none)
+CP_WEB_X = _s.take()        #  x from midship of one web frame, their spacing [m]
+CP_WEB_S = _s.take()
+CP_STR_Q = _s.take()        #  stringers' crushing force per unit length [N/m], one's height above keel, spacing [m]
+CP_STR_Z = _s.take()
+CP_STR_S = _s.take()
+CP_MEMBER_W = _s.take()     #  the depth range 0 … w the members fill (the double side's width) [m]
+CP_BREACH_OUTER = _s.take() # depth at which the outer shell / inner hull is breached [m] (+inf: no such plating)
+CP_BREACH_INNER = _s.take()
 N_CASE = _s.n
 
 # ---------------------------------------------------------------- bow shapes and the bow table
@@ -279,6 +301,14 @@ CS_DN = _s.take(6)          # scratch of the point mobility (friction_vreg)
 CS_DOFF = _s.take()         # depth offset: depth(q) = N_A·q + CS_DOFF [m]
 CS_PEN = _s.take()          # table bows: depth of the deepest front point below the side plane [m]
 CS_BEYOND = _s.take()       # table bows: columns whose front beyond the described bow is in the side
+CS_RUPTURED = _s.take(2)    # how far the outer shell / inner hull has ruptured, 0 … 1 (its layer crushes at
+                            #  p + r·(residual − p); fractional within the step that crosses the breach depth)
+CS_RUPT_N = _s.take(2)      # evaluations near its breach depth at which its layers' volumes were recorded
+CS_LAYER_V = _s.take(MAX_LAYERS)    # per layer: volume crushed at its intact pressure [m3] (its plating's rupture on)
+CS_LAYER_V0 = _s.take(MAX_LAYERS)   #  its crushed volume before this evaluation's grid update (scratch)
+CS_LAYER_H1 = _s.take(MAX_LAYERS)   #  its crushed volume after the last two evaluations near the breach [m3]
+CS_LAYER_H2 = _s.take(MAX_LAYERS)
+CS_LAYER_TMP = _s.take(MAX_LAYERS)  # scratch of the layers' volumes
 N_CS = _s.n
 CS_TABLE = N_CS             # table bows: the bow's block of the bow table (BT_*) follows, copied per case
 
@@ -326,6 +356,11 @@ TR_MAX_BEND = _s.take()     # maximum |bending deflection| at the contact [m]
 TR_COLUMNS = _s.take()      # contact columns visited, summed over the steps
 TR_ACTIVE = _s.take()       # loaded elements, summed over the steps
 TR_TS_ROWS = _s.take()      # time-series rows written
+TR_PEN_PREV = _s.take()     # penetration and its evaluation time at the previous step [m, s]
+TR_TE_PREV = _s.take()
+TR_W_PREV = _s.take()       # cumulative contact work at the previous step [J]
+TR_BREACH_T = _s.take(2)    # outer, inner breach: time [s] (NaN: not breached)
+TR_BREACH_E = _s.take(2)    # deformation energy at that time [J]
 N_TR = _s.n
 
 # ---------------------------------------------------------------- contact grid geometry
@@ -387,6 +422,11 @@ OUT_COLUMNS = _s.take()     # contact columns visited over the run (work counter
 OUT_ACTIVE = _s.take()      # contact elements that carried traction, summed over the steps
 OUT_CRUSH_WORK = _s.take()  # work of the crushing tractions [J] (σ_c × crushed volume, if exact)
 OUT_CRUSHED_VOLUME = _s.take()  # side material the bow passed through, from the crush history [m3]
+OUT_MEMBER_E = _s.take(N_MEMBERS)  # Σ pressure × crushed volume of the layers of each member type [J]
+OUT_BREACH = _s.take(2)     # outer, inner: 1.0 breached, 0.0 not, NaN no such plating
+OUT_BREACH_T = _s.take(2)   # time of the breach [s] (NaN: none)
+OUT_BREACH_PEN = _s.take(2) # penetration at the breach [m]
+OUT_BREACH_E = _s.take(2)   # deformation energy at the breach [J]
 N_OUT = _s.n
 
 PATH_N = 64                 # points of the resampled penetration path

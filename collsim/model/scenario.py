@@ -15,7 +15,8 @@ from typing import Any
 
 from ..errors import ScenarioError, ScenarioFileError
 from ._fields import MODEL, Rule, check, fld, from_mapping, keyfield, one_of, open_, positive, to_mapping
-from .ship import Bow, HullGirder, Ship, Side, build_tanks, build_waterlines
+from .ship import Bow, HullGirder, Ship, build_tanks, build_waterlines
+from .side import DoubleHull, Side, build_layers
 
 FORMAT_VERSION = 1
 #: Full-scale length of the thesis's inland tankers (λ = 35 × 2.29 m): the time step that converged
@@ -144,6 +145,12 @@ class Scenario:
 
     # ----- derived settings -----
     @property
+    def normal_speed(self) -> float:
+        """The striking ship's initial speed along the side's normal, v·sin β [m/s] (a double hull's
+        strain rate)."""
+        return self.collision.speed * math.sin(math.radians(self.collision.angle))
+
+    @property
     def contact_stiffness(self) -> float:
         """k = π σ_c a b / c [N/m]: force per normal penetration of the paraboloid (oracle 1); for the
         other bow shapes the largest slope σ_c·dA_cut/dδ of the front's own force law at β = 90°
@@ -152,8 +159,8 @@ class Scenario:
         if bow.shape != "paraboloid":
             from ..bows import stiffness
 
-            return stiffness(self.striking, 90.0) * self.struck.side.crushing_strength
-        return math.pi * self.struck.side.crushing_strength * bow.a * bow.b / bow.c
+            return stiffness(self.striking, 90.0) * self.struck.side.reference_pressure(self.normal_speed)
+        return math.pi * self.struck.side.reference_pressure(self.normal_speed) * bow.a * bow.b / bow.c
 
     @property
     def contact_period(self) -> float:
@@ -172,7 +179,7 @@ class Scenario:
         if self.striking.bow.shape != "paraboloid":
             from ..bows import stiffness
 
-            return stiffness(self.striking, self.collision.angle) * self.struck.side.crushing_strength
+            return stiffness(self.striking, self.collision.angle) * self.struck.side.reference_pressure(self.normal_speed)
         return self.contact_stiffness / math.sin(math.radians(self.collision.angle)) ** 2
 
     @property
@@ -246,7 +253,8 @@ def _ship_builder(kind: str):
     def build(value, key):
         nested = {"tanks": build_tanks,
                   "bow": lambda v, k: from_mapping(Bow, v, k, {"waterlines": build_waterlines}),
-                  "side": lambda v, k: from_mapping(Side, v, k),
+                  "side": lambda v, k: from_mapping(Side, v, k, {"layers": build_layers,
+                                                                 "double_hull": lambda w, kk: from_mapping(DoubleHull, w, kk)}),
                   "hull_girder": lambda v, k: from_mapping(HullGirder, v, k)}
         return from_mapping(Ship, value, key, nested)
     return _memo(build)

@@ -11,6 +11,7 @@ import math
 
 from ..errors import ScenarioError
 from ._fields import MODEL, check, closed, fld, keyfield, nonneg, one_of, positive, Rule
+from .side import Side
 
 #: Default constant-radiation coefficients (surge, sway, heave as fractions of mass; roll, pitch,
 #: yaw as fractions of the inertia), the usual values of the decoupled literature (docs/references.md).
@@ -152,22 +153,6 @@ class Bow:
         usable bulb, |cot β| >= 2·sqrt(length·c)/a (``collsim.kernels.case.glancing``).  Other shapes
         depend on the ship too: ``collsim.bows.glancing_angle(ship)``."""
         return math.degrees(math.atan(self.a / (2.0 * math.sqrt(self.length * self.c))))
-
-
-@MODEL
-class Side:
-    """Struck ship's side: a foam-like rigid–plastic plane y_B = +B/2 from keel to deck."""
-
-    key: str = keyfield("struck.side")
-    crushing_strength: float = fld(kind=float, unit="Pa", rule=positive())
-    friction_coefficient: float = fld(0.3, kind=float, rule=nonneg())
-    springback: float = fld(0.0, kind=float, unit="m", rule=nonneg(), doc="elastic recovery distance")
-    parallel_midbody: float = fld(0.8, kind=float, rule=Rule(lambda v: 0 < v <= 1, "must be in (0, 1]"),
-                                  doc="length of the parallel side, centred at midship, as a fraction of L "
-                                      "(estimate: 0.8 for inland tankers and barge-like hulls)")
-
-    def __post_init__(self):
-        check(self)
 
 
 @MODEL

@@ -1,0 +1,314 @@
+"""The struck side's crushing pressure (docs/model.md §4 "Side models"), read from the case row.
+
+A homogeneous side (CP_LAYERS = 0) crushes at σ_c = CP_SIGMA wherever the bow is below the side
+plane; the contact integrator keeps its own closed form for it.  Any other side has CP_LAYERS
+layers, layer k filling the depths CP_LAYER_END[k − 1] … CP_LAYER_END[k] (from 0 for the first) at
+the pressure CP_LAYER_P[k]; below the last layer nothing resists.  An element whose depth varies
+over its cell by ε (its depth range, the same ε the anti-aliased coverage of a homogeneous side
+uses) crushes at the mean of p over [d̄ − ε/2, d̄ + ε/2], d̄ its cell-mean depth:
+
+    p̄ = [P(d̄ + ε/2) − P(d̄ − ε/2)] / ε,    P(x) = ∫_0^x p  (0 for x <= 0),
+
+(summed as the layers' overlaps with that range), which for a single layer at σ_c is exactly σ_c ×
+the homogeneous coverage clamp(½ + d̄/ε, 0, 1), and is continuous as an element passes from one
+layer into the next.  An element springing back does so at the pressure of the layer it was crushed
+to.  A layer belongs to a plating (CP_LAYER_PLATING: the outer shell 0, the inner hull 1): once the
+penetration reaches the plating's breach depth, all its layers crush at their residual pressure
+(blended within the step that crosses the depth: ``rupture_begin``).
+
+A double hull adds its web frames and stringers where they are: a web frame at x_k crushes with the
+line force q_w [N/m] along its cut through the bow, between the shells (depths 0 … w); in the
+integrator that is the pressure q_w·T(x − x_k)/(2h_x) on the elements whose face point lies within
+2h_x of it (T the unit tent, h_x the half extent of a crush cell along B's x, so that the columns
+share q_w exactly), and the same for the stringers along z (``member_pressure``).
+"""
+import math
+
+from ._jit import jit
+from .layout import (CP_BREACH_INNER, CP_BREACH_OUTER, CP_DT, CP_LAYER_END, CP_LAYER_MEMBER, CP_LAYER_P,
+                     CP_LAYER_PLATING, CP_LAYER_RESIDUAL, CP_LAYERS, CP_MEMBER_W, CP_SIGMA, CP_STR_Q, CP_STR_S,
+                     CP_STR_Z, CP_WEB_Q, CP_WEB_S, CP_WEB_X, CS_LAYER_H1, CS_LAYER_H2, CS_LAYER_V, CS_LAYER_V0,
+                     CS_RUPT_N, CS_RUPTURED, GG_D0, GG_DU, GG_DW, GG_E1, GG_E2, GG_N, GG_NU, GG_NW, GG_O, GG_PLANE,
+                     GG_U0, GG_W0, N_MEMBERS, OUT_CRUSHED_VOLUME, OUT_MEMBER_E, SH_KG, SH_LCG)
+
+#: member type of a homogeneous side's energy (the last of MEMBER_TYPES, "other"); of the web frames
+#: and the stringers of a double hull
+HOMOGENEOUS_MEMBER = N_MEMBERS - 1
+WEB_MEMBER = 1
+STRINGER_MEMBER = 2
+
+
+@jit(inline="always")
+def layer_p(cp, cs, k):
+    """Pressure of layer k now [Pa]: p + r·(residual − p), r how far its plating has ruptured."""
+    p = cp[CP_LAYER_P + k]
+    i = int(cp[CP_LAYER_PLATING + k])
+    if i >= 0 and cs[CS_RUPTURED + i] > 0.0:
+        p += cs[CS_RUPTURED + i] * (cp[CP_LAYER_RESIDUAL + k] - p)
+    return p
+
+
+@jit(inline="always")
+def layer_pressure(cp, cs, n, x):
+    """p(x) [Pa]: the pressure of the layer at depth x (the first layer's at or above the side plane, 0
+    below the last layer)."""
+    for k in range(n):
+        if x <= cp[CP_LAYER_END + k]:
+            return layer_p(cp, cs, k)
+    return 0.0
+
+
+@jit(inline="always")
+def mean_pressure(cp, cs, n, d, eps):
+    """Mean of p over the element's depth range [d − ε/2, d + ε/2] [Pa] (the pressure at d if ε = 0):
+    Σ_k p_k × the range's overlap with layer k / ε (overlaps, not differences of P: no cancellation
+    for a thin range deep in the side)."""
+    if not eps > 0.0:
+        return layer_pressure(cp, cs, n, d) if d > 0.0 else 0.0
+    lo = d - 0.5 * eps
+    hi = d + 0.5 * eps
+    if hi <= 0.0:
+        return 0.0
+    acc = 0.0
+    start = 0.0
+    for k in range(n):
+        end = cp[CP_LAYER_END + k]
+        if lo < end:
+            if lo >= start and hi <= end:       # the whole range in one layer: its pressure, exactly
+                return layer_p(cp, cs, k)
+            acc += layer_p(cp, cs, k) * (min(hi, end) - max(lo, start))
+            if hi <= end:
+                break
+        start = end
+    return acc / eps
+
+
+@jit(inline="always")
+def _tent_sum(x, x0, s, h):
+    """Σ over the members at x0 + j·s of the unit tent max(0, 1 − |x − x_j|/(2h)) / (2h) [1/m]."""
+    j = math.floor((x - x0) / s + 0.5)
+    acc = 0.0
+    for dj in range(-1, 2):
+        t = 1.0 - abs(x - (x0 + (j + dj) * s)) / (2.0 * h)
+        if t > 0.0:
+            acc += t
+    return acc / (2.0 * h)
+
+
+@jit(inline="always")
+def member_pressure(cp, x, z, hx, hz):
+    """The pressure of a double hull's webs and stringers at a face point x from midship, z above the
+    keel [Pa] (within the depth range 0 … w; the caller weighs it by the element's share of it)."""
+    return (cp[CP_WEB_Q] * _tent_sum(x, cp[CP_WEB_X], cp[CP_WEB_S], hx)
+            + cp[CP_STR_Q] * _tent_sum(z, cp[CP_STR_Z], cp[CP_STR_S], hz))
+
+
+@jit(inline="always")
+def depth_share(d, eps, w):
+    """Part of the element's depth range [d − ε/2, d + ε/2] within 0 … w."""
+    if not eps > 0.0:
+        return 1.0 if 0.0 < d <= w else 0.0
+    lo = max(d - 0.5 * eps, 0.0)
+    hi = min(d + 0.5 * eps, w)
+    return max(hi - lo, 0.0) / eps
+
+
+@jit(inline="always")
+def _ramp_mean(a, b, d, eps):
+    """Mean of clamp(x − a, 0, b − a) over x uniform in [d − ε/2, d + ε/2]: the part of layer a … b a
+    column crushed to d crushed, its depth spread over the cell by ε (the exact value at ε = 0)."""
+    if not eps > 0.0:
+        return min(max(d - a, 0.0), b - a)
+    lo = d - 0.5 * eps
+    hi = d + 0.5 * eps
+    return (_ramp_integral(a, b, hi) - _ramp_integral(a, b, lo)) / eps
+
+
+@jit(inline="always")
+def _ramp_integral(a, b, x):
+    """∫_{-∞}^x clamp(t − a, 0, b − a) dt."""
+    if x <= a:
+        return 0.0
+    if x <= b:
+        return 0.5 * (x - a) * (x - a)
+    return 0.5 * (b - a) * (b - a) + (b - a) * (x - b)
+
+
+@jit
+def layer_volumes(gg, grid, cp, dst, o):
+    """Volume crushed in each layer so far [m³] into dst[o + k]: Σ over the columns of the part of the
+    crushed depth within the layer — the recorded depth spread over the depth range ε the column's
+    element spanned when it was crushed to it (grid[i, j, 1]; the integrator's pressure is the mean
+    over that range) — × 1/cos(column, side normal) × the column's section Δu·Δw."""
+    n = int(cp[CP_LAYERS])
+    cosa = abs(gg[GG_N] * gg[GG_D0] + gg[GG_N + 1] * gg[GG_D0 + 1] + gg[GG_N + 2] * gg[GG_D0 + 2])
+    for k in range(n):
+        dst[o + k] = 0.0
+    spread = grid.shape[2] > 1
+    for i in range(grid.shape[0]):
+        for j in range(grid.shape[1]):
+            d = grid[i, j, 0]
+            eps = grid[i, j, 1] if spread else 0.0
+            if d + 0.5 * eps <= 0.0:
+                continue
+            start = 0.0
+            for k in range(n):
+                if d + 0.5 * eps <= start:
+                    break
+                end = cp[CP_LAYER_END + k]
+                dst[o + k] += _ramp_mean(start, end, d, eps)
+                start = end
+    scale = gg[GG_DU] * gg[GG_DW] / cosa
+    for k in range(n):
+        dst[o + k] *= scale
+
+
+#: a plating within this many steps of its breach depth has its layers' crushed volumes recorded at each
+#: evaluation (the history the rupture's volume bookkeeping interpolates)
+APPROACH_STEPS = 3.0
+
+
+@jit
+def rupture_begin(cp, cs, pen, vn, midpoint):
+    """Before a committed contact evaluation (the one that advances the crush history) at the
+    penetration ``pen`` with the approach speed ``vn``: how far each plating ruptures over the step
+    this evaluation's force is held for — the fraction of the step's penetration range (centred on
+    the evaluation for the midpoint scheme, ahead of it otherwise) beyond the plating's breach depth,
+    so that the held force blends the intact and the torn layers as the breach falls within the step
+    (the force is linear in the layers' pressures).  Returns True if a plating is within
+    APPROACH_STEPS of its depth or rupturing (``rupture_end`` then records its layers' volumes)."""
+    dt = cp[CP_DT]
+    v = max(vn, 0.0)
+    lo = pen - 0.5 * dt * v if midpoint else pen
+    hi = pen + 0.5 * dt * v if midpoint else pen + dt * v
+    track = False
+    for i in range(2):
+        depth = cp[CP_BREACH_OUTER] if i == 0 else cp[CP_BREACH_INNER]
+        r0 = cs[CS_RUPTURED + i]
+        if r0 >= 1.0 or not pen + APPROACH_STEPS * dt * v >= depth:
+            continue
+        track = True
+        if hi > depth:
+            r = 1.0 if lo >= depth else (hi - depth) / (hi - lo)
+            cs[CS_RUPTURED + i] = min(max(r, r0), 1.0)
+    return track
+
+
+@jit(inline="always")
+def _step_volumes(v2, v1, v0, n, midpoint):
+    """A layer's crushed volume at the start and the end of the step whose force the last evaluation
+    holds, from its volumes at the last three evaluations v2, v1, v0 (``n`` of them recorded): the
+    quadratic through them (linear with two), evaluated half a step before and after the last one
+    (midpoint scheme) or at it and one step after it (the force at the step's start)."""
+    if n >= 3:
+        if midpoint:
+            return -0.125 * v2 + 0.75 * v1 + 0.375 * v0, 0.375 * v2 - 1.25 * v1 + 1.875 * v0
+        return v0, v2 - 3.0 * v1 + 3.0 * v0
+    if midpoint:
+        return 0.5 * (v1 + v0), 1.5 * v0 - 0.5 * v1
+    return v0, 2.0 * v0 - v1
+
+
+@jit
+def rupture_end(cp, gg, grid, cs, r_before0, r_before1, midpoint, vol):
+    """After that evaluation's grid update: record the approaching or rupturing plating's layers'
+    crushed volumes (``vol``: a scratch of MAX_LAYERS; the last two in CS_LAYER_H1/H2, their count in
+    CS_RUPT_N), and count at the intact pressure (CS_LAYER_V) the volume each held when the step began
+    plus 1 − r of what the step crushes in it — the work the blended force does on it."""
+    layer_volumes(gg, grid, cp, vol, 0)
+    n_layers = int(cp[CP_LAYERS])
+    for i in range(2):
+        r_before = r_before0 if i == 0 else r_before1
+        depth = cp[CP_BREACH_OUTER] if i == 0 else cp[CP_BREACH_INNER]
+        if r_before >= 1.0 or not math.isfinite(depth):
+            continue
+        n = int(cs[CS_RUPT_N + i]) + 1
+        r = cs[CS_RUPTURED + i]
+        for k in range(n_layers):
+            if int(cp[CP_LAYER_PLATING + k]) != i:
+                continue
+            v0 = vol[k]
+            if n >= 2:
+                start, end = _step_volumes(cs[CS_LAYER_H2 + k], cs[CS_LAYER_H1 + k], v0, n, midpoint)
+            else:                                 # no earlier record: the volume before this update
+                start, end = _step_volumes(0.0, cs[CS_LAYER_V0 + k], v0, 2, midpoint)
+            if r > 0.0:
+                if r_before <= 0.0:
+                    cs[CS_LAYER_V + k] = start + (1.0 - r) * (end - start)
+                else:
+                    cs[CS_LAYER_V + k] += (1.0 - r) * (end - start)
+            cs[CS_LAYER_H2 + k] = cs[CS_LAYER_H1 + k]
+            cs[CS_LAYER_H1 + k] = v0
+        cs[CS_RUPT_N + i] = n
+
+
+@jit
+def member_energies(gg, grid, cp, cs, sb, out):
+    """Σ over the layers of each member type of pressure × crushed volume [J] into OUT_MEMBER_E — a
+    layer whose plating ruptured counts the volume crushed before the rupture (CS_LAYER_V) at its
+    pressure and the rest at its residual pressure — and a double hull's webs and stringers: their
+    line force × the area of their cut crushed (:func:`member_cut_areas`).  A homogeneous side's
+    σ_c × crushed volume (OUT_CRUSHED_VOLUME, written before) is all "other"."""
+    n = int(cp[CP_LAYERS])
+    for m in range(N_MEMBERS):
+        out[OUT_MEMBER_E + m] = 0.0
+    if n == 0:              # the crushed volume is already in the row: no second scan of the grid
+        out[OUT_MEMBER_E + HOMOGENEOUS_MEMBER] = cp[CP_SIGMA] * out[OUT_CRUSHED_VOLUME]
+        return
+    vol = cs[CS_LAYER_V0:CS_LAYER_V0 + n]
+    layer_volumes(gg, grid, cp, vol, 0)
+    for k in range(n):
+        m = int(cp[CP_LAYER_MEMBER + k])
+        e = cp[CP_LAYER_P + k] * vol[k]
+        i = int(cp[CP_LAYER_PLATING + k])
+        if i >= 0 and cs[CS_RUPTURED + i] > 0.0:
+            v0 = cs[CS_LAYER_V + k]
+            e = cp[CP_LAYER_P + k] * v0 + cp[CP_LAYER_RESIDUAL + k] * (vol[k] - v0)
+        out[OUT_MEMBER_E + m] += e
+    if cp[CP_WEB_Q] > 0.0 or cp[CP_STR_Q] > 0.0:
+        web, stringer = member_cut_areas(gg, grid, cp, sb)
+        out[OUT_MEMBER_E + WEB_MEMBER] += web
+        out[OUT_MEMBER_E + STRINGER_MEMBER] += stringer
+
+
+@jit
+def member_cut_areas(gg, grid, cp, sb):
+    """The work of a double hull's webs and stringers [J]: Σ over the columns of ∫ member_pressure
+    along the column's crushed part within the depths 0 … w (the column's face point moves along it:
+    Simpson's rule on its x and z) × the column's section / cos — the same tents the integrator
+    used, so that the sum is q × the crushed area of each member's cut."""
+    du, dw = gg[GG_DU], gg[GG_DW]
+    nx, ny, nz = gg[GG_N], gg[GG_N + 1], gg[GG_N + 2]
+    cosa = abs(nx * gg[GG_D0] + ny * gg[GG_D0 + 1] + nz * gg[GG_D0 + 2])
+    hx = 0.5 * (abs(gg[GG_E1]) * du + abs(gg[GG_E2]) * dw)
+    hz = 0.5 * (abs(gg[GG_E1 + 2]) * du + abs(gg[GG_E2 + 2]) * dw)
+    w = cp[CP_MEMBER_W]
+    depth_o = nx * gg[GG_O] + ny * gg[GG_O + 1] + nz * gg[GG_O + 2] + gg[GG_PLANE]
+    web = 0.0
+    stringer = 0.0
+    spread = grid.shape[2] > 1
+    for i in range(int(gg[GG_NU])):
+        for j in range(int(gg[GG_NW])):
+            d = grid[i, j, 0]
+            eps = grid[i, j, 1] if spread else 0.0
+            top = min(d + 0.5 * eps, w)
+            if top <= 0.0:
+                continue
+            uc = gg[GG_U0] + (i + 0.5) * du
+            wc = gg[GG_W0] + (j + 0.5) * dw
+            d_c = depth_o + uc * (nx * gg[GG_E1] + ny * gg[GG_E1 + 1] + nz * gg[GG_E1 + 2]) + wc * (
+                nx * gg[GG_E2] + ny * gg[GG_E2 + 1] + nz * gg[GG_E2 + 2])
+            for q in range(17):                    # Simpson over the depths 0 … top along the column
+                dd = top * q / 16.0
+                # the share of the cell crushed beyond dd: its depth spread uniformly over d ± ε/2
+                share = min(max((d + 0.5 * eps - dd) / eps, 0.0), 1.0) if eps > 0.0 else (1.0 if dd <= d else 0.0)
+                if share <= 0.0:
+                    continue
+                s = (dd - d_c) / (nx * gg[GG_D0] + ny * gg[GG_D0 + 1] + nz * gg[GG_D0 + 2])
+                x = gg[GG_O] + uc * gg[GG_E1] + wc * gg[GG_E2] + s * gg[GG_D0] + sb[SH_LCG]
+                z = gg[GG_O + 2] + uc * gg[GG_E1 + 2] + wc * gg[GG_E2 + 2] + s * gg[GG_D0 + 2] + sb[SH_KG]
+                wq = (1.0 if q in (0, 16) else (4.0 if q % 2 == 1 else 2.0)) * top / 48.0 * share
+                web += wq * cp[CP_WEB_Q] * _tent_sum(x, cp[CP_WEB_X], cp[CP_WEB_S], hx)
+                stringer += wq * cp[CP_STR_Q] * _tent_sum(z, cp[CP_STR_Z], cp[CP_STR_S], hz)
+    scale = du * dw / cosa
+    return web * scale, stringer * scale
