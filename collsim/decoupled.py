@@ -197,7 +197,46 @@ def zhang_energy_batch(scenarios, restitution: float = 0.0) -> np.ndarray:
     return _zhang_stacked(_impact_parameters(scenarios), restitution)["energy"]
 
 
-def decoupled_columns(scenarios) -> dict[str, np.ndarray]:
-    """The decoupled columns of the energy table for a list of scenarios."""
-    return {"zhang_energy": zhang_energy_batch(scenarios),
+def decoupled_columns(scenarios, out: np.ndarray | None = None) -> dict[str, np.ndarray]:
+    """The decoupled columns of the energy table for a list of scenarios; with the kernel's result rows
+    ``out`` also the energy–volume methods on each case's destroyed steel (:func:`energy_volume`)."""
+    cols = {"zhang_energy": zhang_energy_batch(scenarios),
             "minorsky_energy": np.array([minorsky(s) for s in scenarios])}
+    ev = np.full((len(scenarios), 3), np.nan)
+    if out is not None:
+        for i, s in enumerate(scenarios):
+            ev[i] = energy_volume(s, out[i])
+    cols["destroyed_steel_volume"], cols["minorsky_volume_energy"], cols["pedersen_zhang_energy"] = ev.T
+    return cols
+
+
+#: Minorsky (1959): E = 47.2·R_T + 32.7 [MJ, m³]
+MINORSKY_SLOPE, MINORSKY_OFFSET = 47.2e6, 32.7e6
+
+
+def energy_volume(scenario, row: np.ndarray) -> tuple[float, float, float]:
+    """(destroyed steel volume R_T [m³], Minorsky's 47.2·R_T + 32.7 MJ, Pedersen & Zhang's per-member
+    Σ 0.77·ε_f·σ0·R1 + Σ 3.5·(t/b)^0.67·σ0·R2 [J]) of a double hull from the coupled run's own
+    damage (NaN for other sides): a shell's destroyed plate R1 = t × the area of its hole, its crushed
+    layers' volume over their depth (OUT_PLATING_V / δ_r); a web's or stringer's R2 = t × its crushed
+    cut area, its energy over its line force.  The folding members use the same mean crushing force
+    as the coupled model; the shells are where the two differ.  Minorsky's relation (a fit to
+    high-energy collisions) is 0 without destroyed steel."""
+    from .kernels import layout as L
+
+    dh = scenario.struck.side.double_hull
+    if dh is None:
+        return math.nan, math.nan, math.nan
+    s0 = dh.flow_stress(scenario.normal_speed)
+    q_w, _, _, q_s, _, _, _ = scenario.struck.side.structure(scenario.normal_speed).members
+    r1 = [t * row[L.OUT_PLATING_V + i] / dh.rupture_depth(t)
+          for i, t in enumerate((dh.outer_shell_thickness, dh.inner_hull_thickness))]
+    r2_w = dh.web_thickness * row[L.OUT_MEMBER_E + L.MEMBER_TYPES.index("web_frames")] / q_w
+    r2_s = dh.stringer_thickness * row[L.OUT_MEMBER_E + L.MEMBER_TYPES.index("stringers")] / q_s
+    r_t = sum(r1) + r2_w + r2_s
+    minorsky_e = MINORSKY_SLOPE * r_t + MINORSKY_OFFSET if r_t > 0.0 else 0.0
+    pz = (sum(0.77 * dh.rupture_strain_of(t) * s0 * r for t, r in zip((dh.outer_shell_thickness,
+                                                                        dh.inner_hull_thickness), r1))
+          + 3.5 * (dh.web_thickness / dh.stringer_spacing) ** 0.67 * s0 * r2_w
+          + 3.5 * (dh.stringer_thickness / dh.web_spacing) ** 0.67 * s0 * r2_s)
+    return r_t, minorsky_e, pz

@@ -164,7 +164,7 @@ def _write_chunk(out_dir, pl: Plan, sweep, m, chunk, out, status, path):
     meta = _meta(sweep, m, chunk)
     units = {p.key: p.unit for p in sweep.parameters}
     write_table_atomic(cases_table(pl.cases.iloc[s:e], status, meta, units), _part(out_dir, "cases", chunk["index"]))
-    dec = decoupled_columns(pl.scenarios[s:e])
+    dec = decoupled_columns(pl.scenarios[s:e], out)
     write_table_atomic(energy_table(ids, status, out, dec, meta), _part(out_dir, "energy", chunk["index"]))
     write_table_atomic(penetration_table(ids, status, out, path, meta), _part(out_dir, "penetration", chunk["index"]))
     chunk["state"] = "done"

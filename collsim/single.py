@@ -124,6 +124,9 @@ class Result:
             f"    residual        {e.energy_balance_error * avail:12.3g}  {pct(e.energy_balance_error * avail)}"
             f"   (balance error {e.energy_balance_error:.3e}, max over run {e.max_energy_balance_error:.3e})",
             f"  decoupled         Zhang {e.zhang_energy:.5g}, Minorsky {e.minorsky_energy:.5g}",
+            *([f"  energy–volume     on {e.destroyed_steel_volume:.4g} m³ of destroyed steel: Pedersen–Zhang "
+               f"{e.pedersen_zhang_energy:.5g}, Minorsky {e.minorsky_volume_energy:.5g} (crushing work "
+               f"{e.crushing_work:.5g})"] if pd.notna(e.destroyed_steel_volume) else []),
             *_damage_lines(e, p, s.struck.side)]
         return "\n".join(lines)
 
@@ -181,7 +184,7 @@ def simulate(scenario: Scenario, *, timeseries: bool = True, case_id: int = 0) -
     meta = _meta(scenario)
     status = np.array([code])
     tables = {
-        "energy": energy_table([case_id], status, out[None, :], decoupled_columns([scenario]), meta),
+        "energy": energy_table([case_id], status, out[None, :], decoupled_columns([scenario], out[None, :]), meta),
         "penetration": penetration_table([case_id], status, out[None, :], path[None], meta),
         "timeseries": timeseries_table(case_id, ts, meta),
     }

@@ -11,7 +11,7 @@ from collsim import sides
 from collsim.decoupled import decoupled_damage, minorsky
 from collsim.errors import ScenarioError
 from collsim.kernels import layout as L
-from helpers import SCENARIOS, read_toml, scenario
+from helpers import SCENARIOS, ContactHarness, read_toml, scenario
 from test_collision import symmetric_closed_form_scenario
 
 SIGMA = 0.121e6
@@ -46,7 +46,7 @@ def test_a_layered_side_at_one_pressure_is_the_homogeneous_side_to_round_off(nam
                 # residuals and error estimates are themselves round-off: equal in absolute terms
                 assert b[col] == pytest.approx(a[col], abs=1e-11), col
                 continue
-            assert b[col] == pytest.approx(a[col], rel=1e-12, abs=1e-15), col
+            assert b[col] == pytest.approx(a[col], rel=1e-12, abs=1e-15, nan_ok=True), col
     p = lay.penetration.iloc[0]
     assert p.outer_breach == (p.max_penetration >= 0.004)
     assert hom.penetration.iloc[0].outer_breach is None and p.inner_breach is None
@@ -288,3 +288,212 @@ chunk_size = 4
     assert collsim.breach_probability(df, "inner").cases == 0
     text = collsim.summarize(tmp_path / "out")
     assert f"outer shell breached in {k} of 12 ok cases" in text and "inner hull" not in text
+
+
+# ---------------------------------------------------------------- double hull
+DOUBLE_HULL = {"outer_shell_thickness": 0.010, "inner_hull_thickness": 0.008, "width": 0.8, "web_spacing": 2.0,
+               "web_thickness": 0.008, "stringer_spacing": 1.4, "stringer_thickness": 0.008,
+               "yield_strength": 235e6, "ultimate_strength": 400e6}
+
+
+def double_hull_scenario(**over):
+    """The full-scale inland-tanker collision (paraboloid bulb, λ = 35 of the model tests) with a
+    double side of the given particulars (no girder: the side plane stays put)."""
+    d = read_toml(SCENARIOS / "full_scale_inland_tanker.toml")
+    side = d["struck"]["side"]
+    side.pop("crushing_strength")
+    side["model"] = "double_hull"
+    side["double_hull"] = dict(DOUBLE_HULL)
+    d["struck"].pop("hull_girder", None)
+    return collsim.scenario_from_dict(d).replace(**over)
+
+
+def test_a_double_hull_is_its_shells_webs_and_stringers():
+    """The generated structure against the formulas: the shell's rupture depth (ℓ/2)·sqrt((1 + ε)² − 1)
+    for the panel's short span, its membrane pressure 8σ0·t·d/ℓ² rising to it, the torn shell at
+    0.77·ε·σ0·t/δ_r, the members' line forces 3.5·(t/b)^0.67·σ0·t (b the other members' spacing), and
+    Cowper–Symonds on σ0 with the option."""
+    scn = double_hull_scenario()
+    dh = DOUBLE_HULL
+    s0 = 0.5 * (dh["yield_strength"] + dh["ultimate_strength"])
+    span = 1.4
+    d_r = 0.7 * math.sqrt(1.1 ** 2 - 1.0)
+    st = scn.struck.side.structure()
+    assert st.breach_depths == pytest.approx((d_r, 0.8 + d_r))
+    outer = [r for r in st.layers if r[5] == 0]
+    assert outer[-1][1] == pytest.approx(d_r)
+    mid = 0.5 * (outer[-1][0] + outer[-1][1])
+    assert outer[-1][2] == pytest.approx(8 * s0 * 0.010 * mid / span ** 2)
+    assert outer[0][3] == pytest.approx(0.77 * 0.1 * s0 * 0.010 / d_r)
+    q_w, _, _, q_s, _, _, w = st.members
+    assert q_w == pytest.approx(3.5 * (0.008 / 1.4) ** 0.67 * s0 * 0.008)
+    assert q_s == pytest.approx(3.5 * (0.008 / 2.0) ** 0.67 * s0 * 0.008)
+    assert w == 0.8
+    fast = scn.replace(**{"struck.side.double_hull.strain_rate": True})
+    vn = fast.normal_speed
+    rate = 1 + (vn / 2.0 / 40.4) ** 0.2
+    assert fast.struck.side.structure(vn).members[0] == pytest.approx(rate * q_w)
+
+
+def _push_work(scn, depth, n=240):
+    """Quasi-static work of pushing A's bow straight along the side's normal to ``depth`` [J]."""
+    h = ContactHarness(scn)
+    work, prev = 0.0, None
+    for s in np.linspace(0.0, depth, n + 1):
+        f, _ = h.eval(h.state(shift=tuple(s * h.axis)))
+        if prev is not None:
+            work += 0.5 * (f + prev[0]) @ ((s - prev[1]) * h.axis)
+        prev = (f, s)
+    return work
+
+
+def test_an_impact_on_a_web_frame_resists_by_the_webs_folding_force():
+    """Pushed 0.6 m into the side at midship (within the double side, the bulb's cut ±0.81 m long),
+    on a web frame and between two webs 2 m apart (at ±1 m, not reached): the web adds exactly its
+    line force × the area of its cut, q_w·(4b/3)·δ^1.5/√c for the paraboloid's section through its
+    plane — so the impact on the frame absorbs more, by that much (5 %)."""
+    # 96 elements: at the default 48 the difference is q_w × one cell's height short at every depth
+    # (29 kN of 74–362 kN), the web then running through the column on the bulb's axis — not resolved yet
+    on = double_hull_scenario(**{"struck.side.double_hull.web_x": 0.0, "solver.contact_elements": 96})
+    off = double_hull_scenario(**{"struck.side.double_hull.web_x": 1.0, "solver.contact_elements": 96})
+    bow = on.striking.bow
+    delta = 0.6
+    assert bow.a * math.sqrt(delta / bow.c) < 1.0
+    q_w = on.struck.side.structure().members[0]
+    expect = q_w * (4 * bow.b / 3) * delta ** 1.5 / math.sqrt(bow.c)
+    diff = _push_work(on, delta) - _push_work(off, delta)
+    print(f"\nweb frame: work difference {diff:.5g} J, closed form {expect:.5g} J")
+    assert diff > 0
+    assert diff == pytest.approx(expect, rel=0.05)
+
+
+def test_a_double_hull_collision_absorbs_its_members_energies_and_breaches_both_shells():
+    """The shipped inland collision at 3.55 m/s into the double side: both shells breached at their
+    rupture depths, in order; the crushing work equals Σ over the members (shell layers' p·V, webs'
+    and stringers' q × crushed cut area) within 0.5 % at the default resolution."""
+    scn = double_hull_scenario()
+    res = collsim.simulate(scn, timeseries=False)
+    assert res.status == "ok"
+    e, p = res.energy.iloc[0], res.penetration.iloc[0]
+    d_o, d_i = scn.struck.side.breach_depths
+    assert p.outer_breach and p.inner_breach
+    assert (p.outer_breach_penetration, p.inner_breach_penetration) == (pytest.approx(d_o), pytest.approx(d_i))
+    assert p.outer_breach_time < p.inner_breach_time
+    members = {m: e[f"member_energy_{m}"] for m in L.MEMBER_TYPES}
+    assert all(members[m] > 0 for m in ("outer_shell", "web_frames", "stringers", "inner_hull"))
+    assert sum(members.values()) == pytest.approx(e.crushing_work, rel=0.005)
+
+
+def _pz_energy_to_inner_breach(scn):
+    """Pedersen & Zhang's per-member energy [J] when the paraboloid, pressed normally at midship on a
+    web frame, reaches the inner hull's rupture depth δ_i: E1 = 0.77·ε·σ0·R1 for both shells (R1 = t
+    × the bow's cut through the shell's plane), E2 = 3.5·(t/b)^0.67·σ0·R2 for every web and stringer
+    (R2 = t × the area of its plane the bow crossed between the shells)."""
+    dh = scn.struck.side.double_hull
+    bow = scn.striking.bow
+    s0 = 0.5 * (dh.yield_strength + dh.ultimate_strength)
+    a, b, c, w = bow.a, bow.b, bow.c, dh.width
+    d_o, d_i = scn.struck.side.breach_depths
+    area = math.pi * a * b / c                         # dA/dδ of the paraboloid's cut
+    e1 = 0.77 * dh.rupture_strain * s0 * area * (dh.outer_shell_thickness * d_i
+                                                  + dh.inner_hull_thickness * (d_i - w))
+    zt = bow.tip[1] + scn.struck.draught - scn.striking.draught     # the tip above B's keel
+    dd = np.linspace(0.0, w, 4001)
+
+    def crossed(offset, half):                         # ∫_0^w chord of the cut at that offset dd
+        s = d_i - dd
+        return np.trapezoid(2 * half * np.sqrt(np.clip(s / c - offset ** 2, 0.0, None)), dd)
+
+    e2 = 0.0
+    for k in range(-5, 6):
+        x = k * dh.web_spacing
+        e2 += 3.5 * (dh.web_thickness / dh.stringer_spacing) ** 0.67 * s0 * dh.web_thickness * crossed(x / a, b)
+    for j in range(1, 6):
+        z = j * dh.stringer_spacing
+        if z < scn.struck.depth:
+            e2 += 3.5 * (dh.stringer_thickness / dh.web_spacing) ** 0.67 * s0 * dh.stringer_thickness * crossed(
+                (z - zt) / b, a)
+    return e1 + e2
+
+
+@pytest.mark.xfail(strict=True, reason="coupled 2.66 m/s against 1.94 m/s: the breach takes 1.97 MJ of contact work "
+                   "(28 % of it friction) against Pedersen & Zhang's 1.50 MJ, and ½m*v² over-states the deformation "
+                   "(the coupled 2.2 MJ of Minorsky's 3.1 MJ at 2.8 m/s) — open in #14")
+def test_the_critical_speed_of_an_inner_hull_breach_is_where_the_per_member_method_puts_it():
+    """The coupled model's critical speed for the inner hull's breach (bisection over the speed, the
+    shipped motions, friction and hydrodynamics included) against the decoupled one: Pedersen &
+    Zhang's per-member energy to that depth, absorbed as Minorsky's ½m*v² — within the method's
+    stated accuracy, about 10 %."""
+    scn = double_hull_scenario()
+    e_pz = _pz_energy_to_inner_breach(scn)
+    unit = minorsky(scn.replace(**{"collision.speed": 1.0}))        # ½m*·(1 m/s)²
+    v_pz = math.sqrt(e_pz / unit)
+    lo, hi = 0.3 * v_pz, 2.0 * v_pz
+    assert not collsim.simulate(scn.replace(**{"collision.speed": lo}), timeseries=False).penetration.iloc[0].inner_breach
+    assert collsim.simulate(scn.replace(**{"collision.speed": hi}), timeseries=False).penetration.iloc[0].inner_breach
+    for _ in range(10):
+        mid = 0.5 * (lo + hi)
+        hit = collsim.simulate(scn.replace(**{"collision.speed": mid}), timeseries=False).penetration.iloc[0]
+        lo, hi = (lo, mid) if hit.inner_breach else (mid, hi)
+    v_c = 0.5 * (lo + hi)
+    print(f"\ncritical speed for the inner hull: coupled {v_c:.4g} m/s, per-member (Pedersen & Zhang) "
+          f"{v_pz:.4g} m/s ({e_pz / 1e6:.4g} MJ)")
+    assert v_c == pytest.approx(v_pz, rel=0.10)
+
+
+@pytest.mark.parametrize("over, key, words", [
+    ({"outer_shell_thickness": -0.01}, "struck.side.double_hull.outer_shell_thickness", "> 0"),
+    ({"ultimate_strength": 200e6}, "struck.side.double_hull.ultimate_strength", "below the yield"),
+    ({"rupture_strain": 0.0}, "struck.side.double_hull.rupture_strain", "(0, 1)"),
+    ({"web_spacing": 30.0}, "struck.side.double_hull.web_spacing", "larger than the ship"),
+    ({"stringer_spacing": 5.0}, "struck.side.double_hull.stringer_spacing", "larger than the ship"),
+    ({"width": 0.2}, "struck.side.double_hull.width", "onto the inner hull"),
+    ({"rupture_length": 0.05}, "struck.side.double_hull.rupture_length", "only the GL criterion"),
+    ({"frames": 3}, "struck.side.double_hull.frames", "unknown key"),
+])
+def test_bad_structural_input_is_refused_with_the_key(over, key, words):
+    with pytest.raises(ScenarioError) as err:
+        double_hull_scenario(**{f"struck.side.double_hull.{k}": v for k, v in over.items()})
+    assert err.value.key == key and words in str(err.value), str(err.value)
+
+
+def test_the_energy_volume_methods_run_on_the_coupled_models_destroyed_steel():
+    """Pedersen & Zhang's per-member energy on the coupled run's destroyed steel within 10 % (the
+    method's stated accuracy) of its crushing work; the shells' destroyed plate is t × the bow's mean
+    section through each shell's layer, K·(δ − δ_r/2) for the paraboloid with δ how far the bow went
+    past the shell (2 %); Minorsky's 47.2·R_T + 32.7 MJ on the same steel; null without steel."""
+    scn = double_hull_scenario()
+    res = collsim.simulate(scn, timeseries=False)
+    e, p = res.energy.iloc[0], res.penetration.iloc[0]
+    dh = scn.struck.side.double_hull
+    bow = scn.striking.bow
+    k = math.pi * bow.a * bow.b / bow.c
+    q_w, _, _, q_s, _, _, w = scn.struck.side.structure().members
+    d_o = dh.rupture_depth(dh.outer_shell_thickness)
+    d_i = dh.rupture_depth(dh.inner_hull_thickness)
+    shells = (dh.outer_shell_thickness * k * (p.max_penetration - d_o / 2)
+              + dh.inner_hull_thickness * k * (p.max_penetration - w - d_i / 2))
+    members = dh.web_thickness * e.member_energy_web_frames / q_w + dh.stringer_thickness * e.member_energy_stringers / q_s
+    print(f"\nsteel {e.destroyed_steel_volume:.4g} m³: Pedersen–Zhang {e.pedersen_zhang_energy:.5g} J, Minorsky "
+          f"{e.minorsky_volume_energy:.5g} J, crushing work {e.crushing_work:.5g} J")
+    assert e.destroyed_steel_volume - members == pytest.approx(shells, rel=0.02)
+    assert e.pedersen_zhang_energy == pytest.approx(e.crushing_work, rel=0.10)
+    assert e.minorsky_volume_energy == pytest.approx(47.2e6 * e.destroyed_steel_volume + 32.7e6)
+    plain = collsim.simulate(collsim.load_scenario(SCENARIOS / "model_scale_oblique_60.toml"), timeseries=False)
+    assert np.isnan(plain.energy.iloc[0].pedersen_zhang_energy)
+
+
+def test_the_gl_rupture_criterion_and_the_strain_rate_change_the_rupture_and_the_resistance():
+    """rupture_criterion = "gl": ε_f = 0.056 + 0.54·t/l_e (l_e default 5t: 0.164), so the shells tear
+    deeper, (ℓ/2)·sqrt((1 + ε_f)² − 1); with the strain rate the same case resists more and stops
+    shallower."""
+    base = double_hull_scenario()
+    gl = double_hull_scenario(**{"struck.side.double_hull.rupture_criterion": "gl"})
+    e_f = 0.056 + 0.54 / 5.0
+    assert gl.struck.side.breach_depths[0] == pytest.approx(0.7 * math.sqrt((1 + e_f) ** 2 - 1))
+    gl_l = double_hull_scenario(**{"struck.side.double_hull.rupture_criterion": "gl",
+                                   "struck.side.double_hull.rupture_length": 0.05})
+    assert gl_l.struck.side.double_hull.rupture_strain_of(0.010) == pytest.approx(0.056 + 0.54 * 0.010 / 0.05)
+    fast = base.replace(**{"struck.side.double_hull.strain_rate": True})
+    pen = [collsim.simulate(s, timeseries=False).penetration.iloc[0].max_penetration for s in (base, fast)]
+    assert pen[1] < pen[0]

@@ -21,7 +21,8 @@ sys.path.insert(0, str(ROOT))
 from collsim.io.schema import (DECOUPLED_COLUMNS, ENERGY_COLUMNS, PATH_COLUMNS, PENETRATION_COLUMNS,  # noqa: E402
                                TIMESERIES_COLUMNS)
 from collsim.kernels import layout as L  # noqa: E402
-from collsim.model import Bow, Collision, Environment, HullGirder, Layer, Ship, Side, Solver, Tank, Waterline  # noqa: E402
+from collsim.model import (Bow, Collision, DoubleHull, Environment, HullGirder, Layer, Ship, Side, Solver,  # noqa: E402
+                           Tank, Waterline)
 from collsim.model._fields import _allowed  # noqa: E402
 from collsim.model.ship import _BOW_OPTIONAL, BOW_KEYS  # noqa: E402
 from collsim.model.side import SIDE_KEYS  # noqa: E402
@@ -29,7 +30,7 @@ from collsim.model.side import SIDE_KEYS  # noqa: E402
 TABLES = [("[environment]", Environment), ("[striking] and [struck]", Ship), ("[striking.bow]", Bow),
           ("[[striking.bow.waterlines]]", Waterline),
           ("[[striking.tanks]] and [[struck.tanks]]", Tank), ("[struck.side]", Side),
-          ("[[struck.side.layers]]", Layer),
+          ("[[struck.side.layers]]", Layer), ("[struck.side.double_hull]", DoubleHull),
           ("[struck.hull_girder]", HullGirder), ("[collision]", Collision), ("[solver]", Solver)]
 
 #: what each status code means (the kernel's STATUS_NAMES are the keys; a new code must be described)

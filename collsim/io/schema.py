@@ -47,6 +47,12 @@ ENERGY_COLUMNS = [
 DECOUPLED_COLUMNS = [
     ("zhang_energy", "J", "Zhang (1999) decoupled energy with the scenario's friction (stick or slide)"),
     ("minorsky_energy", "J", "Minorsky (1959) energy of the normal velocity component"),
+    ("destroyed_steel_volume", "m3",
+     "double hull: the steel the coupled run destroyed, R_T (shells' holes × thickness, webs' and stringers' "
+     "crushed cut areas × thickness); null for other sides"),
+    ("minorsky_volume_energy", "J", "Minorsky's energy–volume relation on that steel, 47.2 MJ/m³ × R_T + 32.7 MJ"),
+    ("pedersen_zhang_energy", "J", "Pedersen & Zhang's per-member energy on that steel: 0.77·ε_f·σ0 per m³ of "
+     "shell plate, 3.5·(t/b)^0.67·σ0 per m³ of web and stringer"),
 ]
 
 PENETRATION_COLUMNS = [
@@ -77,7 +83,8 @@ PENETRATION_COLUMNS = [
 #: columns stored as nullable booleans (the kernel's 1.0 / 0.0 / NaN)
 BOOL_COLUMNS = frozenset(("outer_breach", "inner_breach"))
 #: float columns where NaN means "does not apply" and is stored as null
-NULL_COLUMNS = frozenset(n for n, *_ in PENETRATION_COLUMNS if n.startswith(("outer_breach_", "inner_breach_")))
+NULL_COLUMNS = frozenset([n for n, *_ in PENETRATION_COLUMNS if n.startswith(("outer_breach_", "inner_breach_"))]
+                         + ["destroyed_steel_volume", "minorsky_volume_energy", "pedersen_zhang_energy"])
 
 PATH_COLUMNS = [
     ("path_x", "m", f"tip path in B's frame, x from midship, {L.PATH_N} points uniform in time over the contact"),
@@ -163,7 +170,7 @@ def energy_table(case_id, status, out, decoupled, meta) -> pa.Table:
     """``decoupled``: the DECOUPLED_COLUMNS as arrays (collsim.decoupled.decoupled_columns)."""
     cols = [pa.array(np.asarray(case_id, dtype=np.int64)), pa.array(status_names(status), pa.string())]
     cols += [pa.array(out[:, slot]) for _, slot, _, _ in ENERGY_COLUMNS]
-    cols += [pa.array(np.asarray(decoupled[n], dtype=float)) for n, _, _ in DECOUPLED_COLUMNS]
+    cols += [_column(n, np.asarray(decoupled[n], dtype=float)) for n, _, _ in DECOUPLED_COLUMNS]
     return pa.Table.from_arrays(cols, schema=energy_schema().with_metadata(provenance(meta)))
 
 

@@ -65,7 +65,6 @@ from .layout import (CP_BREACH_INNER, CP_BREACH_OUTER, OUT_BREACH, OUT_BREACH_E,
                      TR_BREACH_E, TR_BREACH_T, TR_PEN_PREV, TR_TE_PREV, TR_W_PREV)
 from .radiation import memory_force, ss_memory_force, ss_memory_rhs
 from .sides import member_energies
-from .layout import CP_LAYERS
 from .rigid_body import kinetic_energy, ship_rhs, ship_rotation, wrench_power
 
 
@@ -586,6 +585,13 @@ def write_damage(out, path, trk, hist, dt):
             path[k, 1] = nanv
 
 
+@jit(inline="always")
+def ws_cs(ws):
+    """The contact scratch of a case's work arrays."""
+    _, _, _, _, _, cs, _ = ws
+    return cs
+
+
 @jit
 def write_breach(out, trk, cp):
     """Per plating (outer shell, inner hull): breached 1/0 (NaN: the side has no such plating), and the
@@ -644,7 +650,7 @@ def simulate_case(sa, sb, cp, osc, mem, ss, bw, out, path, ts):
     gg = np.zeros(N_GRID)
     initial_state(sa, sb, cp, y)
     nu, nw = grid_geometry(sa, sb, cp, gg)
-    grid = np.full((nu, nw, 2 if cp[CP_LAYERS] > 0.0 else 1), VIRGIN)
+    grid = np.full((nu, nw), VIRGIN)
     ws = (gg, grid, np.zeros(N_HELD), np.zeros(N_DIAG), np.zeros((N_ROT, 3, 3)),
           contact_scratch(sa, bw), np.zeros(N_WK))
     case = (sa, sb, cp, osc, ss)
@@ -656,7 +662,7 @@ def simulate_case(sa, sb, cp, osc, mem, ss, bw, out, path, ts):
     status, t, n_done = integrate(y, np.zeros(n_state), stages, case, mem, vh, ws, trk, hist, ts)
     status = write_energies(out, y, case, trk, status)
     out[OUT_CRUSHED_VOLUME] = crushed_volume(gg, grid)
-    member_energies(gg, grid, cp, ws[5], sb, out)
+    member_energies(gg, grid, cp, ws_cs(ws), sb, out)
     write_breach(out, trk, cp)
     write_damage(out, path, trk, hist, cp[CP_DT])
     out[OUT_END_TIME] = t

@@ -17,7 +17,7 @@ bulb's axis at t = 0 (``d0``) and laid out on the plane normal to it::
           |  |  |##|##|  |      ## = columns under the bulb's current footprint
           |  +--+--+--+--+           (only the bounding box of the immersed cap is visited)
           |  |##|##|##|##|
-          +-----------------> e1        grid[i, j, 0] = deepest depth (normal to the side) that the
+          +-----------------> e1        grid[i, j] = deepest depth (normal to the side) that the
                                         bulb's front face ever reached in column (i, j)
 
 Each column meets the bulb's front face once (it is a graph over the plane normal to its axis, as
@@ -435,8 +435,7 @@ def column_element(i, j, fr, bw, cp, table, layered):
     """The element of column (i, j): where the bow's front meets the column and how much of the cell
     lies below the side plane.  Returns (found, depth, cov, s, sq, qx, qy, qz − z_t, pz, s_u, s_w,
     s_uu, s_ww, G_y, G_z, h_yy, h_yz, h_zz, dz_lo, dz_hi, cov_load) (dz_lo, dz_hi: :func:`front_point`;
-    cov_load: the crushing coverage, :func:`traction_parts`; eps: the element's depth range over the cell);
-    ``found`` is False without a face on the
+    cov_load: the crushing coverage, :func:`traction_parts`); ``found`` is False without a face on the
     described bow between keel and deck, and then cov is −1 if the front beyond the described bow is in
     the side."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
@@ -454,7 +453,7 @@ def column_element(i, j, fr, bw, cp, table, layered):
             beyond = (found and margin < 0.0 and edge > 0.0 and z_keel <= pz <= z_deck
                       and depth_o + uc * ne1 + wc * ne2 + s * cosa > 0.0)
         return (False, 0.0, -1.0 if beyond else 0.0, s, sq, qx, qy, qzr, pz, 0.0, 0.0, 0.0, 0.0, Gy, Gz, hyy,
-                hyz, hzz, dz_lo, dz_hi, 0.0, 0.0)
+                hyz, hzz, dz_lo, dz_hi, 0.0)
     depth = depth_o + uc * ne1 + wc * ne2 + s * cosa
     cov, su, sw, suu, sww, dm, eps = coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table)
     cov_load = cov
@@ -470,8 +469,7 @@ def column_element(i, j, fr, bw, cp, table, layered):
     if table and edge < 1.0:
         cov *= edge
         cov_load *= edge
-    return (True, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz, dz_lo, dz_hi, cov_load,
-            eps)
+    return True, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz, dz_lo, dz_hi, cov_load
 
 
 @jit(inline="always")
@@ -596,16 +594,14 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, cp, tabl
     for i in range(i0, i1):
         for j in range(j0, j1):
             (found, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz,
-             hzz, dz_lo, dz_hi, cov_load, eps) = column_element(i, j, fr, bw, cp, table, layered)
+             hzz, dz_lo, dz_hi, cov_load) = column_element(i, j, fr, bw, cp, table, layered)
             if not found:
                 if table and cov < 0.0:
                     beyond += 1
                 continue
-            dold = grid[i, j, 0]
+            dold = grid[i, j]
             if update and depth > dold:
-                grid[i, j, 0] = depth             # the crush history
-                if layered:
-                    grid[i, j, 1] = eps           # and the depth range over the cell (the layers' volumes)
+                grid[i, j] = depth                # the crush history
             if cov <= 0.0:
                 continue
             (loaded, damaged, dn, qx, qy, qz, fx, fy, fz, ftx, fty, ftz, cfx, cfy, cfz, xlo, xhi, zlo, zhi,
@@ -800,8 +796,8 @@ def crushed_volume(gg, grid):
     acc = 0.0
     for i in range(grid.shape[0]):
         for j in range(grid.shape[1]):
-            if grid[i, j, 0] > 0.0:
-                acc += grid[i, j, 0]
+            if grid[i, j] > 0.0:
+                acc += grid[i, j]
     return acc * gg[GG_DU] * gg[GG_DW] / cosa
 
 

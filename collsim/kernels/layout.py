@@ -423,6 +423,7 @@ OUT_ACTIVE = _s.take()      # contact elements that carried traction, summed ove
 OUT_CRUSH_WORK = _s.take()  # work of the crushing tractions [J] (σ_c × crushed volume, if exact)
 OUT_CRUSHED_VOLUME = _s.take()  # side material the bow passed through, from the crush history [m3]
 OUT_MEMBER_E = _s.take(N_MEMBERS)  # Σ pressure × crushed volume of the layers of each member type [J]
+OUT_PLATING_V = _s.take(2)  # volume crushed in the outer shell's / inner hull's layers [m3] (0: no such plating)
 OUT_BREACH = _s.take(2)     # outer, inner: 1.0 breached, 0.0 not, NaN no such plating
 OUT_BREACH_T = _s.take(2)   # time of the breach [s] (NaN: none)
 OUT_BREACH_PEN = _s.take(2) # penetration at the breach [m]

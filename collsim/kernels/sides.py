@@ -29,7 +29,7 @@ from .layout import (CP_BREACH_INNER, CP_BREACH_OUTER, CP_DT, CP_LAYER_END, CP_L
                      CP_LAYER_PLATING, CP_LAYER_RESIDUAL, CP_LAYERS, CP_MEMBER_W, CP_SIGMA, CP_STR_Q, CP_STR_S,
                      CP_STR_Z, CP_WEB_Q, CP_WEB_S, CP_WEB_X, CS_LAYER_H1, CS_LAYER_H2, CS_LAYER_V, CS_LAYER_V0,
                      CS_RUPT_N, CS_RUPTURED, GG_D0, GG_DU, GG_DW, GG_E1, GG_E2, GG_N, GG_NU, GG_NW, GG_O, GG_PLANE,
-                     GG_U0, GG_W0, N_MEMBERS, OUT_CRUSHED_VOLUME, OUT_MEMBER_E, SH_KG, SH_LCG)
+                     GG_U0, GG_W0, N_MEMBERS, OUT_CRUSHED_VOLUME, OUT_MEMBER_E, OUT_PLATING_V, SH_KG, SH_LCG)
 
 #: member type of a homogeneous side's energy (the last of MEMBER_TYPES, "other"); of the web frames
 #: and the stringers of a double hull
@@ -113,50 +113,23 @@ def depth_share(d, eps, w):
     return max(hi - lo, 0.0) / eps
 
 
-@jit(inline="always")
-def _ramp_mean(a, b, d, eps):
-    """Mean of clamp(x − a, 0, b − a) over x uniform in [d − ε/2, d + ε/2]: the part of layer a … b a
-    column crushed to d crushed, its depth spread over the cell by ε (the exact value at ε = 0)."""
-    if not eps > 0.0:
-        return min(max(d - a, 0.0), b - a)
-    lo = d - 0.5 * eps
-    hi = d + 0.5 * eps
-    return (_ramp_integral(a, b, hi) - _ramp_integral(a, b, lo)) / eps
-
-
-@jit(inline="always")
-def _ramp_integral(a, b, x):
-    """∫_{-∞}^x clamp(t − a, 0, b − a) dt."""
-    if x <= a:
-        return 0.0
-    if x <= b:
-        return 0.5 * (x - a) * (x - a)
-    return 0.5 * (b - a) * (b - a) + (b - a) * (x - b)
-
-
 @jit
 def layer_volumes(gg, grid, cp, dst, o):
     """Volume crushed in each layer so far [m³] into dst[o + k]: Σ over the columns of the part of the
-    crushed depth within the layer — the recorded depth spread over the depth range ε the column's
-    element spanned when it was crushed to it (grid[i, j, 1]; the integrator's pressure is the mean
-    over that range) — × 1/cos(column, side normal) × the column's section Δu·Δw."""
+    recorded depth within the layer × 1/cos(column, side normal) × the column's section Δu·Δw."""
     n = int(cp[CP_LAYERS])
     cosa = abs(gg[GG_N] * gg[GG_D0] + gg[GG_N + 1] * gg[GG_D0 + 1] + gg[GG_N + 2] * gg[GG_D0 + 2])
     for k in range(n):
         dst[o + k] = 0.0
-    spread = grid.shape[2] > 1
     for i in range(grid.shape[0]):
         for j in range(grid.shape[1]):
-            d = grid[i, j, 0]
-            eps = grid[i, j, 1] if spread else 0.0
-            if d + 0.5 * eps <= 0.0:
-                continue
+            d = grid[i, j]
             start = 0.0
             for k in range(n):
-                if d + 0.5 * eps <= start:
+                if d <= start:
                     break
                 end = cp[CP_LAYER_END + k]
-                dst[o + k] += _ramp_mean(start, end, d, eps)
+                dst[o + k] += min(d, end) - start
                 start = end
     scale = gg[GG_DU] * gg[GG_DW] / cosa
     for k in range(n):
@@ -252,6 +225,8 @@ def member_energies(gg, grid, cp, cs, sb, out):
     n = int(cp[CP_LAYERS])
     for m in range(N_MEMBERS):
         out[OUT_MEMBER_E + m] = 0.0
+    out[OUT_PLATING_V] = 0.0
+    out[OUT_PLATING_V + 1] = 0.0
     if n == 0:              # the crushed volume is already in the row: no second scan of the grid
         out[OUT_MEMBER_E + HOMOGENEOUS_MEMBER] = cp[CP_SIGMA] * out[OUT_CRUSHED_VOLUME]
         return
@@ -261,6 +236,8 @@ def member_energies(gg, grid, cp, cs, sb, out):
         m = int(cp[CP_LAYER_MEMBER + k])
         e = cp[CP_LAYER_P + k] * vol[k]
         i = int(cp[CP_LAYER_PLATING + k])
+        if i >= 0:
+            out[OUT_PLATING_V + i] += vol[k]
         if i >= 0 and cs[CS_RUPTURED + i] > 0.0:
             v0 = cs[CS_LAYER_V + k]
             e = cp[CP_LAYER_P + k] * v0 + cp[CP_LAYER_RESIDUAL + k] * (vol[k] - v0)
@@ -286,12 +263,9 @@ def member_cut_areas(gg, grid, cp, sb):
     depth_o = nx * gg[GG_O] + ny * gg[GG_O + 1] + nz * gg[GG_O + 2] + gg[GG_PLANE]
     web = 0.0
     stringer = 0.0
-    spread = grid.shape[2] > 1
     for i in range(int(gg[GG_NU])):
         for j in range(int(gg[GG_NW])):
-            d = grid[i, j, 0]
-            eps = grid[i, j, 1] if spread else 0.0
-            top = min(d + 0.5 * eps, w)
+            top = min(grid[i, j], w)
             if top <= 0.0:
                 continue
             uc = gg[GG_U0] + (i + 0.5) * du
@@ -300,14 +274,10 @@ def member_cut_areas(gg, grid, cp, sb):
                 nx * gg[GG_E2] + ny * gg[GG_E2 + 1] + nz * gg[GG_E2 + 2])
             for q in range(17):                    # Simpson over the depths 0 … top along the column
                 dd = top * q / 16.0
-                # the share of the cell crushed beyond dd: its depth spread uniformly over d ± ε/2
-                share = min(max((d + 0.5 * eps - dd) / eps, 0.0), 1.0) if eps > 0.0 else (1.0 if dd <= d else 0.0)
-                if share <= 0.0:
-                    continue
                 s = (dd - d_c) / (nx * gg[GG_D0] + ny * gg[GG_D0 + 1] + nz * gg[GG_D0 + 2])
                 x = gg[GG_O] + uc * gg[GG_E1] + wc * gg[GG_E2] + s * gg[GG_D0] + sb[SH_LCG]
                 z = gg[GG_O + 2] + uc * gg[GG_E1 + 2] + wc * gg[GG_E2 + 2] + s * gg[GG_D0 + 2] + sb[SH_KG]
-                wq = (1.0 if q in (0, 16) else (4.0 if q % 2 == 1 else 2.0)) * top / 48.0 * share
+                wq = (1.0 if q in (0, 16) else (4.0 if q % 2 == 1 else 2.0)) * top / 48.0
                 web += wq * cp[CP_WEB_Q] * _tent_sum(x, cp[CP_WEB_X], cp[CP_WEB_S], hx)
                 stringer += wq * cp[CP_STR_Q] * _tent_sum(z, cp[CP_STR_Z], cp[CP_STR_S], hz)
     scale = du * dw / cosa

@@ -104,6 +104,8 @@ class Scenario:
             raise ScenarioError("struck.side", "missing required table", None, "a [struck.side] table")
         if b.bow is not None:
             raise ScenarioError("struck.bow", "the struck ship has no bow in this model", None, "omit it")
+        if b.side.double_hull is not None:
+            _check_double_hull(b)
         if a.side is not None:
             raise ScenarioError("striking.side", "the striking ship's bow is rigid; only [struck.side] is used", None,
                                 "omit it")
@@ -294,6 +296,18 @@ def scenario_from_dict(data: dict) -> Scenario:
     if "format" not in data:
         raise ScenarioError("format", "missing required key", None, f"format = {FORMAT_VERSION}")
     return from_mapping(Scenario, data, "", _NESTED)
+
+
+def _check_double_hull(ship) -> None:
+    """A double hull's spacings and width against the struck ship's size."""
+    dh, k = ship.side.double_hull, "struck.side.double_hull"
+    for name, v, lim, what in (("web_spacing", dh.web_spacing, 0.25 * ship.length, "L/4"),
+                               ("stringer_spacing", dh.stringer_spacing, ship.depth, "the ship's depth"),
+                               ("width", dh.width, 0.5 * ship.breadth, "half the breadth")):
+        if v >= lim:
+            raise ScenarioError(f"{k}.{name}", f"larger than the ship allows ({what})", v, f"< {lim:g} m")
+    if dh.stringer_z is not None and dh.stringer_z >= ship.depth:
+        raise ScenarioError(f"{k}.stringer_z", "stringer above the deck", dh.stringer_z, f"< {ship.depth:g} m")
 
 
 def apply_overrides(data: dict, overrides: dict[str, Any]) -> dict:

@@ -147,10 +147,18 @@ class DoubleHull:
         """Mean crushing force per unit length of a folding plate member [N/m]: C·(t/b)^0.67·σ0·t."""
         return FOLDING_C * (t / b) ** FOLDING_EXP * s0 * t
 
+    def torn_pressure(self, t: float, s0: float) -> float:
+        """Pressure of a torn shell's layer [Pa]: what makes the widening bow tear it at Pedersen & Zhang's
+        energy per destroyed plate volume, E1 = 0.77·ε_f·σ0·R1 — a bow whose cut through the side grows
+        by dA per unit depth destroys t·dA of plate, and crushes the torn layer of thickness δ_r at the
+        pressure p over dA·δ_r, so p = 0.77·ε_f·σ0·t/δ_r."""
+        return 0.77 * self.rupture_strain_of(t) * s0 * t / self.rupture_depth(t)
+
     def structure(self, normal_speed: float = 0.0) -> Structure:
         """The shells as layers — each a membrane whose pressure at the depth d into it is that of a strip
         of tension σ0·t over the span ℓ deflected by d, p = 8·σ0·t·d/ℓ², in SHELL_SUBLAYERS steps to its
-        rupture depth, then nothing — and the webs and stringers as line forces between the shells."""
+        rupture depth, then torn (:meth:`torn_pressure`) — and the webs and stringers as line forces
+        between the shells."""
         s0 = self.flow_stress(normal_speed)
         rows = []
         for plating, (t, start, member) in enumerate(((self.outer_shell_thickness, 0.0, "outer_shell"),
@@ -158,10 +166,11 @@ class DoubleHull:
             if plating == 1 and rows[-1][1] < start:       # the void between the shells: members only
                 rows.append((rows[-1][1], start, 0.0, 0.0, MEMBER_TYPES.index("other"), -1))
             d_r = self.rupture_depth(t)
+            torn = self.torn_pressure(t, s0)
             for i in range(SHELL_SUBLAYERS):
                 a, b = start + d_r * i / SHELL_SUBLAYERS, start + d_r * (i + 1) / SHELL_SUBLAYERS
                 p = 8.0 * s0 * t * (0.5 * (a + b) - start) / self.span ** 2
-                rows.append((a, b, p, 0.0, MEMBER_TYPES.index(member), plating))
+                rows.append((a, b, p, torn, MEMBER_TYPES.index(member), plating))
         members = (self.folding_force(self.web_thickness, self.stringer_spacing, s0), self.web_x, self.web_spacing,
                    self.folding_force(self.stringer_thickness, self.web_spacing, s0),
                    self.stringer_z if self.stringer_z is not None else self.stringer_spacing, self.stringer_spacing,
