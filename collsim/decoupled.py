@@ -231,12 +231,11 @@ def energy_volume(scenario, row: np.ndarray) -> tuple[float, float, float]:
     q_w, _, _, q_s, _, _, _ = scenario.struck.side.structure(scenario.normal_speed).members
     r1 = [t * row[L.OUT_PLATING_V + i] / dh.rupture_depth(t)
           for i, t in enumerate((dh.outer_shell_thickness, dh.inner_hull_thickness))]
-    r2_w = dh.web_thickness * row[L.OUT_MEMBER_E + L.MEMBER_TYPES.index("web_frames")] / q_w
-    r2_s = dh.stringer_thickness * row[L.OUT_MEMBER_E + L.MEMBER_TYPES.index("stringers")] / q_s
-    r_t = sum(r1) + r2_w + r2_s
+    e_web = row[L.OUT_MEMBER_E + L.MEMBER_TYPES.index("web_frames")]
+    e_stringer = row[L.OUT_MEMBER_E + L.MEMBER_TYPES.index("stringers")]
+    r_t = sum(r1) + dh.web_thickness * e_web / q_w + dh.stringer_thickness * e_stringer / q_s
     minorsky_e = MINORSKY_SLOPE * r_t + MINORSKY_OFFSET if r_t > 0.0 else 0.0
-    pz = (sum(0.77 * dh.rupture_strain_of(t) * s0 * r for t, r in zip((dh.outer_shell_thickness,
-                                                                        dh.inner_hull_thickness), r1))
-          + 3.5 * (dh.web_thickness / dh.stringer_spacing) ** 0.67 * s0 * r2_w
-          + 3.5 * (dh.stringer_thickness / dh.web_spacing) ** 0.67 * s0 * r2_s)
+    # E2 = 3.5·(t/b)^0.67·σ0·R2 with R2 = t·E/q and q = 3.5·(t/b)^0.67·σ0·t is the member's own energy E
+    pz = sum(0.77 * dh.rupture_strain_of(t) * s0 * r
+             for t, r in zip((dh.outer_shell_thickness, dh.inner_hull_thickness), r1)) + e_web + e_stringer
     return r_t, minorsky_e, pz

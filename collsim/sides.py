@@ -17,20 +17,25 @@ F(δ) measured with that bulb gives the layers' pressures p = F'(δ)/A'.
 """
 from __future__ import annotations
 
+import functools
 import math
 from typing import Callable
 
 import numpy as np
 
 
-def layer_table(side, ruptured: int = 0, normal_speed: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+@functools.lru_cache(maxsize=512)
+def layer_table(side, ruptured: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(start depths, end depths, pressures) of the side's layers [m, m, Pa] once its first ``ruptured``
     platings have ruptured (their layers crush at their residual pressure); a homogeneous side is one
-    layer from 0 to ∞ at σ_c.  A double hull's webs and stringers are not layers (see
-    ``member_work``)."""
-    rows = side.structure(normal_speed).layers
+    layer from 0 to ∞ at σ_c.  A double hull's webs and stringers are not layers: the decoupled work
+    leaves them out.  Memoised per side (a bisection asks hundreds of times); read-only arrays."""
+    rows = side.structure().layers
     p = [residual if 0 <= plating < ruptured else pk for _, _, pk, residual, _, plating in rows]
-    return np.array([r[0] for r in rows]), np.array([r[1] for r in rows]), np.array(p)
+    out = np.array([r[0] for r in rows]), np.array([r[1] for r in rows]), np.array(p)
+    for a in out:
+        a.flags.writeable = False
+    return out
 
 
 def cumulative_pressure(side, d, ruptured: int = 0):

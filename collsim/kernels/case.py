@@ -585,13 +585,6 @@ def write_damage(out, path, trk, hist, dt):
             path[k, 1] = nanv
 
 
-@jit(inline="always")
-def ws_cs(ws):
-    """The contact scratch of a case's work arrays."""
-    _, _, _, _, _, cs, _ = ws
-    return cs
-
-
 @jit
 def write_breach(out, trk, cp):
     """Per plating (outer shell, inner hull): breached 1/0 (NaN: the side has no such plating), and the
@@ -651,8 +644,8 @@ def simulate_case(sa, sb, cp, osc, mem, ss, bw, out, path, ts):
     initial_state(sa, sb, cp, y)
     nu, nw = grid_geometry(sa, sb, cp, gg)
     grid = np.full((nu, nw), VIRGIN)
-    ws = (gg, grid, np.zeros(N_HELD), np.zeros(N_DIAG), np.zeros((N_ROT, 3, 3)),
-          contact_scratch(sa, bw), np.zeros(N_WK))
+    cs = contact_scratch(sa, bw)
+    ws = (gg, grid, np.zeros(N_HELD), np.zeros(N_DIAG), np.zeros((N_ROT, 3, 3)), cs, np.zeros(N_WK))
     case = (sa, sb, cp, osc, ss)
     hist = np.empty((n_max + 1, 4))
     vh = np.zeros((2, N_DOF, n_max + 1))          # velocity history for the radiation memory
@@ -662,7 +655,7 @@ def simulate_case(sa, sb, cp, osc, mem, ss, bw, out, path, ts):
     status, t, n_done = integrate(y, np.zeros(n_state), stages, case, mem, vh, ws, trk, hist, ts)
     status = write_energies(out, y, case, trk, status)
     out[OUT_CRUSHED_VOLUME] = crushed_volume(gg, grid)
-    member_energies(gg, grid, cp, ws_cs(ws), sb, out)
+    member_energies(gg, grid, cp, cs, sb, out)
     write_breach(out, trk, cp)
     write_damage(out, path, trk, hist, cp[CP_DT])
     out[OUT_END_TIME] = t

@@ -72,11 +72,12 @@ import numba
 
 from ._jit import jit
 from .complementary import mode_shape
-from .sides import depth_share, layer_pressure, layer_volumes, mean_pressure, member_pressure, rupture_begin, rupture_end
+from .sides import (cell_half_extents, depth_share, has_members, layer_pressure, layer_volumes, mean_pressure,
+                    member_pressure, rupture_begin, rupture_end)
 from .fronts import edge_fraction, face_point_table, grid_box, table_deepest, table_footprint, table_heights
 from .layout import (BOW_TABLE, BT_XREF, CS_BEYOND, CS_DOFF, CS_TABLE, CS_PEN, SH_BOW_SHAPE, N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
                      CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VISITED,
-                     CD_VN, CP_BREACH_OUTER, CP_DT, CP_LAYERS, CP_MEMBER_W, CP_MIDPOINT_CONTACT, CP_MU, CP_STR_Q, CP_WEB_Q,
+                     CD_VN, CP_BREACH_OUTER, CP_DT, CP_LAYERS, CP_MEMBER_W, CP_MIDPOINT_CONTACT, CP_MU,
                      CS_LAYER_TMP, CS_LAYER_V0, MAX_LAYERS, CP_SIGMA, CP_SPEED, CP_SPRINGBACK, CS_ACTIVE, CS_ALPHA, CS_CF, CS_CM,
                      CS_COSA, CS_D0, CS_DA, CS_RUPTURED, CS_DEPTH_O, CS_DN, CS_E1, CS_E2, CS_F, CS_FF, CS_FM, CS_M, CS_NA,
                      CS_NCX, CS_H11, CS_H22, CS_IA2, CS_IB2, CS_NE1, CS_NE2, CS_NSUM, CS_OB, CS_Q0, CS_QM, CS_RABT, CS_RHO, CS_RM, CS_T, CS_U0,
@@ -459,17 +460,27 @@ def column_element(i, j, fr, bw, cp, table, layered):
     cov_load = cov
     if layered:
         p = mean_pressure(cp, bw, int(cp[CP_LAYERS]), dm, eps)
-        if cp[CP_WEB_Q] > 0.0 or cp[CP_STR_Q] > 0.0:
+        if has_members(cp):
             share = depth_share(dm, eps, cp[CP_MEMBER_W])
             if share > 0.0:
-                p += share * member_pressure(cp, gox + uc * ge1x + wc * ge2x + s * gd0x + lcg_b, pz + kg_b,
-                                             0.5 * (abs(ge1x) * du + abs(ge2x) * dw),
-                                             0.5 * (abs(ge1z) * du + abs(ge2z) * dw))
+                p += share * members_at(fr, cp, uc, wc, s, pz)
         cov_load = p / sigma
     if table and edge < 1.0:
         cov *= edge
         cov_load *= edge
     return True, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz, dz_lo, dz_hi, cov_load
+
+
+@jit(inline="always")
+def members_at(fr, cp, uc, wc, s, pz):
+    """A double hull's web and stringer pressure [Pa] at the face point of column (u, w), s along it
+    (``pz`` its B-frame height): :func:`collsim.kernels.sides.member_pressure` at its x from midship and
+    height above the keel, with the tents of one crush cell."""
+    (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
+     ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
+    hx, hz = cell_half_extents(ge1x, ge1z, ge2x, ge2z, du, dw)
+    return member_pressure(cp, gox + uc * ge1x + wc * ge2x + s * gd0x + lcg_b, pz + kg_b, hx, hz)
 
 
 @jit(inline="always")
@@ -497,10 +508,8 @@ def element_load(i, j, fr, vreg, dold, depth, cov, cov_load, s, sq, qx, qy, qzr,
     el = 1.0
     if layered:
         p_el = layer_pressure(cp, bw, int(cp[CP_LAYERS]), dold)
-        if (cp[CP_WEB_Q] > 0.0 or cp[CP_STR_Q] > 0.0) and 0.0 < dold <= cp[CP_MEMBER_W]:
-            p_el += member_pressure(cp, gox + (u0 + (i + 0.5) * du) * ge1x + (w0 + (j + 0.5) * dw) * ge2x + s * gd0x
-                                    + lcg_b, pz + kg_b,
-                                    0.5 * (abs(ge1x) * du + abs(ge2x) * dw), 0.5 * (abs(ge1z) * du + abs(ge2z) * dw))
+        if has_members(cp) and 0.0 < dold <= cp[CP_MEMBER_W]:
+            p_el += members_at(fr, cp, u0 + (i + 0.5) * du, w0 + (j + 0.5) * dw, s, pz)
         el = p_el / sigma
     m_crush, m_el, front = traction_parts(fr, cov, cov_load, el, adv, dold - depth, suu, sww)
     m = m_crush + m_el
@@ -693,8 +702,8 @@ def contact_eval(y, case, ws, update):
     r0, r1 = cs[CS_RUPTURED], cs[CS_RUPTURED + 1]
     if update and cp[CP_LAYERS] > 0.0 and (r0 < 1.0 or r1 < 1.0) and cp[CP_BREACH_OUTER] < math.inf:
         pen, vn = penetration_and_speed(sa, cs)
-        rupturing = rupture_begin(cp, cs, pen, vn, cp[CP_MIDPOINT_CONTACT] > 0.5)
-        if rupturing:
+        rupturing, first = rupture_begin(cp, cs, pen, vn, cp[CP_MIDPOINT_CONTACT] > 0.5)
+        if first:                                  # no record yet: the volumes before this update
             layer_volumes(gg, grid, cp, cs, CS_LAYER_V0)
     if i1 > i0 and j1 > j0:
         visited = (i1 - i0) * (j1 - j0)

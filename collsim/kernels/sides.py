@@ -96,6 +96,19 @@ def _tent_sum(x, x0, s, h):
 
 
 @jit(inline="always")
+def has_members(cp):
+    """True for a double hull's side: web frames or stringers resist where they are."""
+    return cp[CP_WEB_Q] > 0.0 or cp[CP_STR_Q] > 0.0
+
+
+@jit(inline="always")
+def cell_half_extents(e1x, e1z, e2x, e2z, du, dw):
+    """Half extents (h_x, h_z) along B's x and z of a crush cell (grid vectors e1, e2 in B's frame,
+    sizes Δu, Δw): the members' tents are 2h wide, so that the columns share a member's force."""
+    return 0.5 * (abs(e1x) * du + abs(e2x) * dw), 0.5 * (abs(e1z) * du + abs(e2z) * dw)
+
+
+@jit(inline="always")
 def member_pressure(cp, x, z, hx, hz):
     """The pressure of a double hull's webs and stringers at a face point x from midship, z above the
     keel [Pa] (within the depth range 0 … w; the caller weighs it by the element's share of it)."""
@@ -148,23 +161,27 @@ def rupture_begin(cp, cs, pen, vn, midpoint):
     this evaluation's force is held for — the fraction of the step's penetration range (centred on
     the evaluation for the midpoint scheme, ahead of it otherwise) beyond the plating's breach depth,
     so that the held force blends the intact and the torn layers as the breach falls within the step
-    (the force is linear in the layers' pressures).  Returns True if a plating is within
-    APPROACH_STEPS of its depth or rupturing (``rupture_end`` then records its layers' volumes)."""
+    (the force is linear in the layers' pressures).  Returns (track, first): whether a plating is
+    within APPROACH_STEPS of its depth or rupturing (``rupture_end`` then records its layers'
+    volumes), and whether one of those has no record yet (its volumes before this evaluation's grid
+    update are then wanted in CS_LAYER_V0)."""
     dt = cp[CP_DT]
     v = max(vn, 0.0)
     lo = pen - 0.5 * dt * v if midpoint else pen
     hi = pen + 0.5 * dt * v if midpoint else pen + dt * v
     track = False
+    first = False
     for i in range(2):
         depth = cp[CP_BREACH_OUTER] if i == 0 else cp[CP_BREACH_INNER]
         r0 = cs[CS_RUPTURED + i]
         if r0 >= 1.0 or not pen + APPROACH_STEPS * dt * v >= depth:
             continue
         track = True
+        first = first or cs[CS_RUPT_N + i] < 0.5
         if hi > depth:
             r = 1.0 if lo >= depth else (hi - depth) / (hi - lo)
             cs[CS_RUPTURED + i] = min(max(r, r0), 1.0)
-    return track
+    return track, first
 
 
 @jit(inline="always")
@@ -242,7 +259,7 @@ def member_energies(gg, grid, cp, cs, sb, out):
             v0 = cs[CS_LAYER_V + k]
             e = cp[CP_LAYER_P + k] * v0 + cp[CP_LAYER_RESIDUAL + k] * (vol[k] - v0)
         out[OUT_MEMBER_E + m] += e
-    if cp[CP_WEB_Q] > 0.0 or cp[CP_STR_Q] > 0.0:
+    if has_members(cp):
         web, stringer = member_cut_areas(gg, grid, cp, sb)
         out[OUT_MEMBER_E + WEB_MEMBER] += web
         out[OUT_MEMBER_E + STRINGER_MEMBER] += stringer
@@ -257,8 +274,7 @@ def member_cut_areas(gg, grid, cp, sb):
     du, dw = gg[GG_DU], gg[GG_DW]
     nx, ny, nz = gg[GG_N], gg[GG_N + 1], gg[GG_N + 2]
     cosa = abs(nx * gg[GG_D0] + ny * gg[GG_D0 + 1] + nz * gg[GG_D0 + 2])
-    hx = 0.5 * (abs(gg[GG_E1]) * du + abs(gg[GG_E2]) * dw)
-    hz = 0.5 * (abs(gg[GG_E1 + 2]) * du + abs(gg[GG_E2 + 2]) * dw)
+    hx, hz = cell_half_extents(gg[GG_E1], gg[GG_E1 + 2], gg[GG_E2], gg[GG_E2 + 2], du, dw)
     w = cp[CP_MEMBER_W]
     depth_o = nx * gg[GG_O] + ny * gg[GG_O + 1] + nz * gg[GG_O + 2] + gg[GG_PLANE]
     web = 0.0
