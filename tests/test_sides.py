@@ -416,29 +416,50 @@ def _pz_energy_to_inner_breach(scn):
     return e1 + e2
 
 
-@pytest.mark.xfail(strict=True, reason="coupled 2.66 m/s against 1.94 m/s: the breach takes 1.97 MJ of contact work "
-                   "(28 % of it friction) against Pedersen & Zhang's 1.50 MJ, and ½m*v² over-states the deformation "
-                   "(the coupled 2.2 MJ of Minorsky's 3.1 MJ at 2.8 m/s) — open in #14")
+def _critical_speed(scn, lo, hi, steps=10):
+    """Bisection on the speed [m/s] for the inner hull's breach of the coupled model (bracket checked);
+    returns it and the penetration row of the breaching end of the final bracket."""
+    def breached(v):
+        return collsim.simulate(scn.replace(**{"collision.speed": v}), timeseries=False).penetration.iloc[0]
+
+    assert not breached(lo).inner_breach and breached(hi).inner_breach
+    for _ in range(steps):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if breached(mid).inner_breach else (mid, hi)
+    return 0.5 * (lo + hi), breached(hi)
+
+
 def test_the_critical_speed_of_an_inner_hull_breach_is_where_the_per_member_method_puts_it():
-    """The coupled model's critical speed for the inner hull's breach (bisection over the speed, the
-    shipped motions, friction and hydrodynamics included) against the decoupled one: Pedersen &
-    Zhang's per-member energy to that depth, absorbed as Minorsky's ½m*v² — within the method's
-    stated accuracy, about 10 %."""
-    scn = double_hull_scenario()
+    """Where the decoupled method's assumptions hold — no liquid moving in the tanks, no friction at the
+    contact — the coupled model's critical speed for the inner hull's breach (bisection over the speed:
+    six degrees of freedom each, memory radiation, drag, restoring all still in) lies where Pedersen &
+    Zhang's per-member energy to that depth, absorbed as Minorsky's ½m*v², puts it: within the method's
+    stated accuracy, about 10 % (measured +5.8 %). The coupled deformation energy at the breach is the
+    method's energy within the same 10 % (measured −6 %)."""
+    scn = double_hull_scenario(**{"striking.tanks": [], "struck.tanks": [],
+                                  "struck.side.friction_coefficient": 0.0})
     e_pz = _pz_energy_to_inner_breach(scn)
     unit = minorsky(scn.replace(**{"collision.speed": 1.0}))        # ½m*·(1 m/s)²
     v_pz = math.sqrt(e_pz / unit)
-    lo, hi = 0.3 * v_pz, 2.0 * v_pz
-    assert not collsim.simulate(scn.replace(**{"collision.speed": lo}), timeseries=False).penetration.iloc[0].inner_breach
-    assert collsim.simulate(scn.replace(**{"collision.speed": hi}), timeseries=False).penetration.iloc[0].inner_breach
-    for _ in range(10):
-        mid = 0.5 * (lo + hi)
-        hit = collsim.simulate(scn.replace(**{"collision.speed": mid}), timeseries=False).penetration.iloc[0]
-        lo, hi = (lo, mid) if hit.inner_breach else (mid, hi)
-    v_c = 0.5 * (lo + hi)
+    v_c, at = _critical_speed(scn, 0.5 * v_pz, 2.0 * v_pz)
     print(f"\ncritical speed for the inner hull: coupled {v_c:.4g} m/s, per-member (Pedersen & Zhang) "
-          f"{v_pz:.4g} m/s ({e_pz / 1e6:.4g} MJ)")
+          f"{v_pz:.4g} m/s ({e_pz / 1e6:.4g} MJ); coupled energy at the breach {at.inner_breach_energy / 1e6:.4g} MJ")
     assert v_c == pytest.approx(v_pz, rel=0.10)
+    assert at.inner_breach_energy == pytest.approx(e_pz, rel=0.10)
+
+
+def test_sloshing_and_friction_raise_the_critical_speed_above_the_decoupled_one():
+    """With the shipped tanks half full and the side's friction, the coupled model needs a higher speed
+    to tear the inner hull than the decoupled estimate: friction on the bulb's flanks takes a share of
+    the contact work on the way to the same depth, and the liquid keeps energy from the side. Each
+    mechanism, added to the frictionless tankless case, raises the critical speed (docs/model.md §4
+    reports the figures: 2.06, 2.43, 2.66 m/s against 1.94)."""
+    bare = {"striking.tanks": [], "struck.tanks": [], "struck.side.friction_coefficient": 0.0}
+    cases = {"bare": bare, "friction": {k: v for k, v in bare.items() if "friction" not in k}, "shipped": {}}
+    speeds = {name: _critical_speed(double_hull_scenario(**over), 1.2, 4.0, steps=7)[0]
+              for name, over in cases.items()}
+    print(f"\ncritical speeds: {speeds}")
+    assert speeds["bare"] < speeds["friction"] < speeds["shipped"]
 
 
 @pytest.mark.parametrize("over, key, words", [
