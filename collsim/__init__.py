@@ -27,6 +27,7 @@ _LAZY = {
     "read_results": ("collsim.runner", "read_results"),
     "summarize": ("collsim.runner", "summarize"),
     "breach_probability": ("collsim.statistics", "breach_probability"),
+    "damage_statistics": ("collsim.damage", "damage_statistics"),
 }
 
 __all__ = ["__version__", "sweep", *_LAZY]

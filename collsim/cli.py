@@ -5,6 +5,7 @@
     collsim compare SCENARIO [...]      coupled vs decoupled energies, depths and damage lengths
     collsim sweep SWEEP --out DIR       run a sweep into Parquet datasets and summarize it
     collsim summarize DIR               status counts and output quantiles of a sweep folder
+    collsim damage DIR [--plot OUT]     damage statistics of a sweep against SOLAS and MARPOL
 """
 from __future__ import annotations
 
@@ -238,6 +239,35 @@ def summarize(out_dir):
     from .runner import summarize as _summarize
 
     click.echo(_summarize(out_dir))
+
+
+@main.command()
+@click.argument("out_dir", metavar="DIR", type=click.Path(file_okay=False))
+@click.option("--plot", "plot_dir", type=click.Path(file_okay=False), default=None,
+              help="Also draw each damage quantity's density and exceedance curve into this folder.")
+@click.option("--status", "statuses", multiple=True, default=("ok",), show_default=True,
+              help="Which cases count (repeat for several, e.g. --status ok --status bow_overrun).")
+@_guard
+def damage(out_dir, plot_dir, statuses):
+    """Damage statistics of a sweep folder DIR against SOLAS and MARPOL.
+
+    The non-dimensional damage length J = l/L, penetration z = t/B and vertical extent /D of the
+    damaged cases, as empirical distributions with confidence bands, next to SOLAS II-1 Reg. 7-1's
+    damage-length density and MARPOL's side-damage densities, with their Kolmogorov–Smirnov
+    distance; and the breach probabilities where the side has platings.
+
+    \b
+    Example:
+      collsim sweep scenarios/sweep_monte_carlo.toml --out results/mc
+      collsim damage results/mc --plot results/mc/figures
+    """
+    from .damage import damage_statistics
+
+    ds = damage_statistics(out_dir, statuses=statuses)
+    click.echo(ds.text())
+    if plot_dir is not None and ds.comparisons:
+        for path in ds.plot(plot_dir):
+            click.echo(f"wrote {path}")
 
 
 if __name__ == "__main__":  # pragma: no cover

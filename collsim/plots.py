@@ -159,3 +159,42 @@ def write_hydro_plots(name: str, hh, out_dir: str | Path) -> list[Path]:
     ax.set_title(f"{name}: retardation functions", fontsize=9)
     paths.append(_save(fig, out_dir / f"{name}_retardation.png", plt))
     return paths
+
+
+def write_damage_plots(ds, out_dir: str | Path) -> list[Path]:
+    """``collsim damage DIR --plot OUT``: per damage quantity, its density (histogram) and its exceedance
+    curve 1 − F with the DKW confidence band, against the reference distributions
+    (:class:`collsim.damage.DamageStatistics`): damage_length.png, penetration.png, vertical_extent.png."""
+    plt = _plt()
+    out_dir = Path(out_dir)
+    paths = []
+    for column in dict.fromkeys(c.column for c in ds.comparisons):
+        group = [c for c in ds.comparisons if c.column == column]
+        v = group[0].values
+        fig, (ax_d, ax_e) = plt.subplots(1, 2, figsize=(10.0, 4.0))
+        ends = [c.reference.end for c in group if c.reference] + [float(v.max())]
+        x = np.linspace(0.0, max(ends) * 1.05, 600)
+        ax_d.hist(v, bins=min(40, max(5, int(np.sqrt(v.size)))), density=True, alpha=0.45, label=f"collsim ({v.size} cases)")
+        xs = np.r_[0.0, v]
+        exceed = np.r_[1.0, 1.0 - np.arange(1, v.size + 1) / v.size]
+        ax_e.step(xs, exceed, where="post", label="collsim")
+        band = group[0].band
+        ax_e.fill_between(xs, np.clip(exceed - band, 0, 1), np.clip(exceed + band, 0, 1), step="post", alpha=0.2,
+                          label=f"{100 * group[0].confidence:g} % band")
+        for c in group:
+            if c.reference is None:
+                continue
+            d, p = c.ks()
+            lab = f"{c.reference.name} (KS D = {d:.3f})"
+            ax_d.plot(x, c.reference.pdf(x), label=lab)
+            ax_e.plot(x, 1.0 - c.reference.cdf(x), label=lab)
+        ax_d.set_xlabel(group[0].quantity)
+        ax_d.set_ylabel("probability density")
+        ax_e.set_xlabel(group[0].quantity)
+        ax_e.set_ylabel("probability of exceedance")
+        ax_e.set_ylim(0.0, 1.02)
+        for a in (ax_d, ax_e):
+            a.grid(alpha=0.3)
+            a.legend(fontsize=7)
+        paths.append(_save(fig, out_dir / f"{column}.png", plt))
+    return paths

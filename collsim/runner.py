@@ -97,7 +97,7 @@ def _part(out_dir: Path, ds: str, index: int) -> Path:
 def _new_manifest(sweep: Sweep, pl: Plan, chunk_size: int) -> dict:
     return {"format": 1, "collsim_version": __version__, "sweep_hash": sweep.hash,
             "base_scenario_hash": sweep.base_scenario.hash, "sweep_file": str(sweep.path) if sweep.path else None,
-            "sweep": sweep.source, "seed": sweep.seed, "method": sweep.method, "n_cases": len(pl.cases),
+            "sweep": sweep.source, "base": sweep.base, "seed": sweep.seed, "method": sweep.method, "n_cases": len(pl.cases),
             "chunk_size": chunk_size, "parameters": [p.key for p in sweep.parameters],
             "chunks": _chunks(len(pl.cases), chunk_size)}
 
