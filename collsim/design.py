@@ -23,10 +23,12 @@ Distributions (all via the inverse CDF)::
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import hashlib
 import itertools
 import json
 import math
+import re
 from pathlib import Path
 from typing import Any
 
@@ -37,11 +39,14 @@ from scipy.stats import qmc
 
 from .checks import check_scenario
 from .errors import ScenarioError
+from .expressions import Expression, ExpressionError, evaluation_order, parse
 from .model import Scenario, scenario_from_dict
 from .model.scenario import FORMAT_VERSION, Scenario as _Scenario, apply_overrides, read_toml
 from .model.ship import Ship, Tank
 
 METHODS = ("grid", "monte_carlo", "lhs")
+#: the prefix of a sweep variable: a swept or derived value that only derived keys read
+VARIABLE = "var."
 DISTRIBUTIONS = {
     "uniform": ({"low", "high"}, set()),
     "normal": ({"mean", "std"}, {"low", "high"}),
@@ -187,8 +192,14 @@ def _check_distribution(path, dist, s):
 
 
 def check_swept_key(dotted: str, base: dict, path: str) -> tuple[str, bool]:
-    """A swept key must name a numeric field of the scenario model (tanks by index in the base);
-    returns the field's unit and whether it is an integer field."""
+    """A swept key must name a numeric field of the scenario model (tanks by index in the base), or be
+    a sweep variable ``var.NAME`` (drawn or derived, recorded, read by derived keys, not a scenario
+    key); returns the field's unit and whether it is an integer field."""
+    if dotted.startswith(VARIABLE):
+        if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", dotted[len(VARIABLE):]):
+            raise ScenarioError(path, "a sweep variable is var. and a name of letters, digits and _", dotted,
+                                "e.g. var.speed_fraction")
+        return "", False
     parts = dotted.split(".")
     cls: Any = _Scenario
     node: Any = base
@@ -221,8 +232,17 @@ def check_swept_key(dotted: str, base: dict, path: str) -> tuple[str, bool]:
                    "side": _sub("Side"), "hull_girder": _sub("HullGirder")}[part]
             i += 1
             continue
+        if kind is tuple and i == len(parts) - 2 and parts[-1].isdigit():   # one element of a fixed list
+            n, idx = f.metadata.get("length"), int(parts[-1])
+            if n is not None and idx >= n:
+                raise ScenarioError(path, f"{part} has {n} elements (0 … {n - 1})", dotted)
+            if not isinstance(node, list) or idx >= len(node):
+                raise ScenarioError(path, f"the base scenario has no {part} to take element {idx} of", dotted,
+                                    f"give {part} in the base scenario")
+            return f.metadata.get("unit", ""), False
         if i != len(parts) - 1 or kind not in (float, int):
-            raise ScenarioError(path, "only numeric scenario keys can be swept", dotted)
+            raise ScenarioError(path, "only numeric scenario keys can be swept", dotted,
+                                "a number, or one element of a fixed list such as striking.gyradius.2")
         return f.metadata.get("unit", ""), kind is int
     raise ScenarioError(path, "names a table, not a numeric key", dotted)
 
@@ -231,6 +251,16 @@ def _sub(name):
     from . import model
 
     return getattr(model, name)
+
+
+@dataclasses.dataclass(frozen=True)
+class Derived:
+    """A derived key: a scenario key computed per case from other keys (``[sweep.derived]``)."""
+
+    key: str
+    expression: Expression
+    unit: str = ""
+    integer: bool = False
 
 
 @dataclasses.dataclass(frozen=True)
@@ -246,6 +276,20 @@ class Sweep:
     chunk_size: int
     parameters: tuple[Parameter, ...]
     source: dict                     # the sweep file as parsed
+    derived: tuple[Derived, ...] = ()   # in evaluation order
+
+    @property
+    def columns(self) -> dict[str, tuple[str, bool]]:
+        """Every key a case sets — swept, then derived in the file's order — with (unit, integer)."""
+        out = {p.key: (p.unit, p.integer) for p in self.parameters}
+        for d in sorted(self.derived, key=lambda d: self.derived_order.index(d.key)):
+            out[d.key] = (d.unit, d.integer)
+        return out
+
+    @property
+    def derived_order(self) -> list[str]:
+        """The derived keys as the sweep file writes them."""
+        return list(self.source["sweep"].get("derived", {}))
 
     @property
     def hash(self) -> str:
@@ -262,14 +306,33 @@ class Sweep:
         keys = [p.key for p in self.parameters]
         if self.method == "grid":
             rows = list(itertools.product(*[p.values for p in self.parameters])) if self.parameters else [()]
-            return pd.DataFrame(rows, columns=keys, dtype=float)
+            return self._derive(pd.DataFrame(rows, columns=keys, dtype=float))
         d = len(self.parameters)
         if self.method == "monte_carlo":
             u = np.random.default_rng(self.seed).random((self.samples, d))
         else:
             u = qmc.LatinHypercube(d=d, seed=np.random.default_rng(self.seed)).random(self.samples)
         u = np.clip(u, 1e-12, 1 - 1e-12)
-        return pd.DataFrame({p.key: p.ppf(u[:, j]) for j, p in enumerate(self.parameters)}, columns=keys)
+        return self._derive(pd.DataFrame({p.key: p.ppf(u[:, j]) for j, p in enumerate(self.parameters)},
+                                         columns=keys))
+
+    def _derive(self, df: pd.DataFrame) -> pd.DataFrame:
+        """Round the integer keys (the table records what is simulated) and add the derived keys'
+        columns, each from the swept, derived and base values it reads."""
+        for p in self.parameters:
+            if p.integer:
+                df[p.key] = np.round(df[p.key].to_numpy(dtype=float))
+        if not self.derived:
+            return df
+        values = {k: df[k].to_numpy(dtype=float) for k in df.columns}
+        for d in self.derived:
+            for name in d.expression.names - values.keys():
+                values[name] = base_value(self.base, name)
+            v = np.broadcast_to(d.expression.evaluate(values), (len(df),)).astype(float)
+            values[d.key] = np.round(v) if d.integer else v
+        for key in self.derived_order:
+            df[key] = values[key]
+        return df
 
 
 def load_sweep(path: str | Path, chunk_size: int | None = None) -> Sweep:
@@ -303,7 +366,7 @@ def sweep_from_dict(data: dict, path: Path | None = None, chunk_size: int | None
     sw = data.get("sweep")
     if not isinstance(sw, dict):
         raise ScenarioError("sweep", "missing table", None, "a [sweep] table")
-    allowed = {"method", "samples", "seed", "chunk_size", "parameters"}
+    allowed = {"method", "samples", "seed", "chunk_size", "parameters", "derived"}
     if unknown := sorted(set(sw) - allowed):
         raise ScenarioError(f"sweep.{unknown[0]}", "unknown key", None, "one of " + ", ".join(sorted(allowed)))
     method = sw.get("method", "grid")
@@ -330,9 +393,78 @@ def sweep_from_dict(data: dict, path: Path | None = None, chunk_size: int | None
     if not isinstance(params, dict) or not params:
         raise ScenarioError("sweep.parameters", "missing or empty", params, "a [sweep.parameters] table")
     parsed = tuple(_parse_parameter(k, v, method, base_dict) for k, v in params.items())
+    derived = _parse_derived(sw.get("derived", {}), parsed, base_dict)
     source = {"format": data["format"], "base": base if isinstance(base, str) else "<inline>", "sweep": sw}
     return Sweep(path=path, base_path=base_path, base=base_dict, method=method, samples=samples, seed=seed,
-                 chunk_size=cs, parameters=parsed, source=source)
+                 chunk_size=cs, parameters=parsed, source=source, derived=derived)
+
+
+def base_value(base: dict, dotted: str) -> float:
+    """The number at a dotted key of a scenario mapping (list elements by index); KeyError if absent."""
+    node: Any = base
+    for part in dotted.split("."):
+        if isinstance(node, list) and part.isdigit() and int(part) < len(node):
+            node = node[int(part)]
+        elif isinstance(node, dict) and part in node:
+            node = node[part]
+        else:
+            raise KeyError(dotted)
+    if isinstance(node, bool) or not isinstance(node, (int, float)):
+        raise KeyError(dotted)
+    return float(node)
+
+
+def _parse_derived(table: Any, params: tuple[Parameter, ...], base: dict) -> tuple[Derived, ...]:
+    """``[sweep.derived]``: key = "expression"; each key a numeric scenario key not also swept, each
+    name it reads a swept, derived or (numeric) base key, no cycles; returned in evaluation order."""
+    if not isinstance(table, dict):
+        raise ScenarioError("sweep.derived", "must be a table", table, 'key = "expression", e.g. '
+                            '"striking.breadth" = "striking.length / 6.5"')
+    swept = {p.key for p in params}
+    out: dict[str, Derived] = {}
+    for key, text in table.items():
+        path = f"sweep.derived.{key}"
+        if key in swept:
+            raise ScenarioError(path, "is swept as well as derived", key, "one or the other")
+        if not isinstance(text, str):
+            raise ScenarioError(path, "must be an expression in a string", text, 'e.g. "0.16 * striking.length"')
+        unit, integer = check_swept_key(key, base, path)
+        try:
+            expr = parse(text)
+        except ExpressionError as exc:
+            raise ScenarioError(path, f"cannot read the expression: {exc}", text) from None
+        out[key] = Derived(key, expr, unit, integer)
+    for key, d in out.items():
+        for name in sorted(d.expression.names):
+            if name in swept or name in out:
+                continue
+            try:
+                base_value(base, name)
+            except KeyError:
+                near = difflib.get_close_matches(name, sorted(swept | set(out) | _base_keys(base)), n=1)
+                hint = f"; did you mean {near[0]}?" if near else ""
+                raise ScenarioError(f"sweep.derived.{key}", f"unknown name {name!r} (not a swept or derived key "
+                                    f"nor a number in the base scenario{hint})", d.expression.text) from None
+    try:
+        order = evaluation_order({k: d.expression.names for k, d in out.items()})
+    except ValueError as exc:
+        first = str(exc).split(" → ")[0]
+        raise ScenarioError(f"sweep.derived.{first}", f"derived keys read each other in a cycle: {exc}",
+                            out[first].expression.text) from None
+    return tuple(out[k] for k in order)
+
+
+def _base_keys(base: dict, prefix: str = "") -> set[str]:
+    """Every dotted key of a numeric value in a scenario mapping (for a 'did you mean')."""
+    out: set[str] = set()
+    items = base.items() if isinstance(base, dict) else enumerate(base) if isinstance(base, list) else ()
+    for k, v in items:
+        key = f"{prefix}{k}"
+        if isinstance(v, (dict, list)):
+            out |= _base_keys(v, key + ".")
+        elif isinstance(v, (int, float)) and not isinstance(v, bool):
+            out.add(key)
+    return out
 
 
 @dataclasses.dataclass(frozen=True)
@@ -347,13 +479,13 @@ class Plan:
 def plan(sweep: Sweep, max_examples: int = 3) -> Plan:
     """Build and validate every case; a failing case refuses the whole sweep with a grouped report."""
     design = sweep.design()
-    keys = [p.key for p in sweep.parameters]
-    integer = {p.key: p.integer for p in sweep.parameters}
+    keys = list(design.columns)
+    integer = {k: integer for k, (_, integer) in sweep.columns.items()}
     scenarios, hashes = [], []
     failures: dict[tuple, list] = {}
     checked: set[tuple] = set()
     for i, row in enumerate(design.itertuples(index=False)):
-        over = {k: int(round(v)) if integer[k] else float(v) for k, v in zip(keys, row)}
+        over = {k: int(round(v)) if integer[k] else float(v) for k, v in zip(keys, row) if not k.startswith(VARIABLE)}
         try:
             scn = scenario_from_dict(apply_overrides(sweep.base, over))
             sol = scn.solver

@@ -99,6 +99,7 @@ def _new_manifest(sweep: Sweep, pl: Plan, chunk_size: int) -> dict:
             "base_scenario_hash": sweep.base_scenario.hash, "sweep_file": str(sweep.path) if sweep.path else None,
             "sweep": sweep.source, "base": sweep.base, "seed": sweep.seed, "method": sweep.method, "n_cases": len(pl.cases),
             "chunk_size": chunk_size, "parameters": [p.key for p in sweep.parameters],
+            "derived": {d.key: d.expression.text for d in sweep.derived},
             "chunks": _chunks(len(pl.cases), chunk_size)}
 
 
@@ -162,7 +163,7 @@ def _write_chunk(out_dir, pl: Plan, sweep, m, chunk, out, status, path):
     s, e = chunk["start"], chunk["stop"]
     ids = pl.cases.case_id.to_numpy()[s:e]
     meta = _meta(sweep, m, chunk)
-    units = {p.key: p.unit for p in sweep.parameters}
+    units = {k: unit for k, (unit, _) in sweep.columns.items()}
     write_table_atomic(cases_table(pl.cases.iloc[s:e], status, meta, units), _part(out_dir, "cases", chunk["index"]))
     dec = decoupled_columns(pl.scenarios[s:e], out)
     write_table_atomic(energy_table(ids, status, out, dec, meta), _part(out_dir, "energy", chunk["index"]))
@@ -207,17 +208,25 @@ MANY_HULLS = 8
 
 
 def _count_hulls(pl: Plan) -> int:
-    """Distinct hulls whose radiation coefficients the sweep needs (each about 20 s the first time on
-    a machine); announced on the ``collsim.hydro`` logger when there are many (a sweep over draught)."""
-    from .hydro.strip import log
-    from .hydro.memory import hull_key
+    """Distinct hull shapes whose radiation coefficients the sweep needs (each about 20 s the first time
+    on a machine; geometrically similar ships share one, :func:`collsim.hydro.strip.shape_id`);
+    announced on the ``collsim.hydro`` logger when there are many (a sweep over draught)."""
+    from .hydro.strip import log, shape_id
 
-    hulls = {hull_key(ship, s) for s in pl.scenarios if s.solver.radiation == "memory"
-             for ship in (s.striking, s.struck)}
+    seen: dict[tuple, str] = {}
+    for s in pl.scenarios:
+        if s.solver.radiation != "memory":
+            continue
+        for ship in (s.striking, s.struck):
+            ident = (id(ship), s.environment.water_density)
+            if ident not in seen:                     # cases share their unchanged ships
+                seen[ident] = shape_id(ship, s.environment.water_density)
+    hulls = set(seen.values())
     if len(hulls) > MANY_HULLS:
-        log.warning("the sweep has %d distinct hulls with radiation = \"memory\": the strip theory takes about "
-                    "20 s for each one not yet cached (up to %.0f min); sweep hull keys on a coarse grid, or use "
-                    "radiation = \"constant\"", len(hulls), len(hulls) * 20 / 60)
+        log.warning("the sweep has %d distinct hull shapes with radiation = \"memory\": the strip theory takes "
+                    "about 20 s for each one not yet cached (up to %.0f min); geometrically similar ships share "
+                    "one (scale breadth, draught, KG and LCG with the length), or sweep hull keys on a coarse "
+                    "grid, or use radiation = \"constant\"", len(hulls), len(hulls) * 20 / 60)
     return len(hulls)
 
 

@@ -1,6 +1,7 @@
 """The radiation memory of a hull, as the kernel needs it: the retardation functions K_ij and their
-time-domain state-space fits (docs/model.md §3), computed once per distinct hull and water, and kept in
-memory per process — a sweep over tank fillings, bulbs, speeds or angles fits each hull once.
+time-domain state-space fits (docs/model.md §3): fitted once per hull shape at the canonical size and
+Froude-scaled to each ship (:func:`retardation_fits`), kept in memory per process — a sweep over tank
+fillings, bulbs, speeds, angles or the size of similar ships fits each shape once.
 
 The memo is keyed by a canonical serialisation of what the coefficients depend on (:func:`hull_key`:
 the hull fields and the environment; tanks, bow, side, girder and radii of gyration do not enter),
@@ -9,13 +10,14 @@ not by object identity; ``functools.lru_cache`` would key by the whole ship inst
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 
 from ..kernels.layout import MEM_PAIRS
 from ..model._fields import to_mapping
 from .statespace import StateSpace, fit_retardation
-from .strip import hull_hydro
+from .strip import REF_G, REF_LENGTH, REF_RHO, canonical_hydro, hull_hydro, hull_shape, scale_powers
 
 #: order of the state-space fit of each retardation function (2 complex pole pairs)
 MEMORY_ORDER = 4
@@ -41,9 +43,10 @@ def _memoised(key: str, build):
     return out
 
 
-def _fit_hull(ship, scenario) -> dict[tuple[int, int], StateSpace]:
-    env = scenario.environment
-    hh = hull_hydro(ship, env.water_density, env.gravity)
+def _fit_shape(ship, scenario) -> dict[tuple[int, int], StateSpace]:
+    """The fits of the hull shape's canonical retardation functions (:func:`collsim.hydro.strip.canonical_hydro`)."""
+    nd, dxl, zgl, live = hull_shape(ship, scenario.environment.water_density)
+    hh = canonical_hydro(nd, dxl, zgl, live, who=ship.key)
     t = hh.time_grid()
     k = hh.retardation(t)
     return {(i, j): fit_retardation(t, k[:, i, j], order=MEMORY_ORDER) for i, j in MEM_PAIRS if np.any(k[:, i, j])}
@@ -51,9 +54,19 @@ def _fit_hull(ship, scenario) -> dict[tuple[int, int], StateSpace]:
 
 def retardation_fits(ship, scenario) -> dict[tuple[int, int], StateSpace]:
     """State-space fit of every non-zero retardation function K_ij (DOF pairs of ``MEM_PAIRS``, 0-based),
-    fitted in the time domain (matrix pencil, :func:`collsim.hydro.statespace.fit_retardation`);
-    memoised per hull."""
-    return _memoised(json.dumps(["fits", hull_key(ship, scenario)]), lambda: _fit_hull(ship, scenario))
+    fitted in the time domain (matrix pencil, :func:`collsim.hydro.statespace.fit_retardation`) once
+    per hull shape at the canonical size and Froude-scaled to the ship: K_ij(t) = s_ij·K°_ij(ω_s·t)
+    with ω_s = sqrt((g/g°)/λ) and s_ij = (ρ/ρ°)·λ^p_ij·(g/g°)/λ, so the realisation's A is ω_s·A°, its
+    C s_ij·C°, its B unchanged (λ = L/L°; p_ij of :func:`collsim.hydro.strip.scale_powers`)."""
+    env = scenario.environment
+    nd, dxl, zgl, live = hull_shape(ship, env.water_density)
+    key = json.dumps(["fits", np.round(nd, 12).tolist(), live.tolist(), round(dxl, 12), round(zgl, 12)])
+    canon = _memoised(key, lambda: _fit_shape(ship, scenario))
+    lam, r, gam = ship.length / REF_LENGTH, env.water_density / REF_RHO, env.gravity / REF_G
+    w_s = math.sqrt(gam / lam)
+    p = scale_powers()
+    return {ij: StateSpace(A=f.A * w_s, B=f.B.copy(), C=f.C * (r * lam ** p[ij] * gam / lam), error=f.error)
+            for ij, f in canon.items()}
 
 
 def retardation_tables(ship, scenario) -> np.ndarray:

@@ -21,8 +21,11 @@ about the COG at KG − T above the waterline)::
 
 Surge: A11 = m/(π·sqrt(L³/∇) − 14) (Söding 1982), frequency independent; B11 = 0.
 
-Coefficients are cached on disk (``$COLLSIM_CACHE_DIR`` or ``~/.cache/collsim/hydro``) under a
-sha256 of every input of the computation, so each distinct hull is computed once per machine.
+Each hull *shape* (:func:`hull_shape`: the strips over L, the COG's height over L) is solved once, at
+the canonical size REF_LENGTH, REF_RHO, REF_G, and Froude-scaled to each ship (:func:`scale_hydro`):
+exact, because the panel method is Froude-similar.  The canonical coefficients are cached on disk
+(``$COLLSIM_CACHE_DIR`` or ``~/.cache/collsim/hydro``) under a sha256 of the shape, so each shape is
+computed once per machine, whatever the size of the ships that have it.
 """
 from __future__ import annotations
 
@@ -42,7 +45,7 @@ from .lewis import lewis_section
 from .retardation import ogilvie_added_mass, retardation
 from .section2d import first_irregular_frequency, panels_from_contour, solve_section
 
-CACHE_VERSION = 2
+CACHE_VERSION = 3
 #: announces each hull computation (the CLI shows it on stderr)
 log = logging.getLogger("collsim.hydro")
 #: DOF pairs computed by strip theory (0-based: surge 0 … yaw 5)
@@ -167,24 +170,89 @@ def _section_table(b, t, sigma, omegas, rho, g, n_panels):
     return tab, {k: inf[k] for k in keys[:4]}, int(bad.sum())
 
 
-def _plan(ship, rho, g, n_stations, n_freq, n_panels, top):
-    """Strips, frequencies and the cache file of a hull computation."""
+#: the canonical size at which a hull shape is solved: every hull of that shape is this one scaled
+REF_LENGTH = 100.0          # m
+REF_RHO = 1025.0            # kg/m³
+REF_G = 9.81                # m/s²
+
+
+def scale_powers() -> np.ndarray:
+    """(6, 6) powers of the length scale λ in A_ij: 3 for two translations, 4 for a translation and a
+    rotation, 5 for two rotations (kg, kg·m, kg·m²)."""
+    rot = np.array([0, 0, 0, 1, 1, 1])
+    return 3 + rot[:, None] + rot[None, :]
+
+
+def hull_shape(ship, rho, n_stations: int = 12):
+    """The non-dimensional description of what strip theory computes for a hull: its strips (x from
+    the COG, breadth and draught over L; σ), the strip width over L, the COG's height above the
+    waterline over L, and which strips carry something.  Two hulls with the same shape — geometrically similar, their COGs at the same
+    place — have coefficients that differ only by Froude scaling (:func:`scale_hydro`)."""
     st, dx = stations(ship, rho, n_stations)
-    live = (st[:, 1] > 1e-3 * ship.breadth) & (st[:, 2] > 1e-3 * ship.draught)
-    w_irr = first_irregular_frequency(float(st[live, 1].max()), float(st[live, 2].max()), g)
+    L = ship.length
+    nd = st.copy()
+    nd[:, :3] /= L
+    live = (st[:, 1] > 1e-3 * ship.breadth) & (st[:, 2] > 1e-3 * ship.draught)   # strips that carry something
+    return nd, dx / L, (ship.kg - ship.draught) / L, live
+
+
+def _canonical_plan(nd, dxl, zgl, live, n_freq, n_panels, top, ref_length):
+    """Strips, frequencies and the cache file of a hull shape solved at the canonical size — from the
+    shape as its key rounds it, so that the solve does not depend on which ship of the shape asked."""
+    nd, dxl, zgl = np.round(nd, 12), round(dxl, 12), round(zgl, 12)
+    st = nd.copy()
+    st[:, :3] *= ref_length
+    w_irr = first_irregular_frequency(float(st[live, 1].max()), float(st[live, 2].max()), REF_G)
     omegas = np.linspace(0.02 * w_irr, top * w_irr, n_freq)
-    key_data = {"v": CACHE_VERSION, "stations": np.round(st, 12).tolist(), "omega": omegas.tolist(), "rho": rho,
-                "g": g, "panels": n_panels, "kg": ship.kg, "mass": ship.mass, "L": ship.length,
+    key_data = {"v": CACHE_VERSION, "stations": nd.tolist(), "live": live.tolist(), "dx": dxl, "zg": zgl, "n_freq": n_freq, "top": top, "panels": n_panels, "ref": ref_length,
                 "irregular_tol": IRREGULAR_TOL}
     key = hashlib.sha256(json.dumps(key_data, sort_keys=True).encode()).hexdigest()[:24]
-    return st, dx, live, omegas, _cache_dir() / f"{key}.npz"
+    return st, dxl * ref_length, zgl * ref_length, omegas, _cache_dir() / f"{key}.npz"
+
+
+def scale_hydro(hh: HullHydro, length: float, rho: float, g: float, ref_length: float = REF_LENGTH) -> HullHydro:
+    """Froude scaling of a canonical hull's coefficients to length ``length``, water ``rho``, ``g``:
+    ω·sqrt(L/g), A_ij/(ρL^p_ij) and B_ij/(ρL^p_ij·sqrt(g/L)) are the same for every hull of a shape
+    (p_ij from :func:`scale_powers`); the strips scale with L.  Surge is left to the caller."""
+    lam, r, gam = length / ref_length, rho / REF_RHO, g / REF_G
+    w_s = math.sqrt(gam / lam)
+    fa = r * lam ** scale_powers()
+    st = hh.stations.copy()
+    st[:, :3] *= lam
+    return HullHydro(omega=hh.omega * w_s, A=hh.A * fa, B=hh.B * fa * w_s, A_inf=hh.A_inf * fa, stations=st)
+
+
+def surge_added_mass(ship, rho: float) -> float:
+    """Söding's (1982) surge added mass m/(π·sqrt(L³/∇) − 14) [kg]."""
+    return ship.mass / (math.pi * math.sqrt(ship.length ** 3 / (ship.mass / rho)) - 14.0)
 
 
 def hull_hydro(ship, rho: float, g: float, n_stations: int = 12, n_freq: int = 64, n_panels: int = 32,
                cache: bool = True, top: float = 4.0) -> HullHydro:
-    """Strip-theory A(ω), B(ω), A∞ of a ship (about its COG), computed once per distinct hull."""
-    st, dx, live, omegas, path = _plan(ship, rho, g, n_stations, n_freq, n_panels, top)
-    vol = ship.mass / rho
+    """Strip-theory A(ω), B(ω), A∞ of a ship (about its COG): its hull shape (:func:`hull_shape`) is
+    solved once, at the canonical size (REF_LENGTH, REF_RHO, REF_G), and scaled to the ship — so a
+    fleet of geometrically similar ships costs one solve, and every ship's numbers are the same
+    whichever of them came first."""
+    nd, dxl, zgl, live = hull_shape(ship, rho, n_stations)
+    canon = canonical_hydro(nd, dxl, zgl, live, n_freq, n_panels, top, cache, ship.key)
+    hh = scale_hydro(canon, ship.length, rho, g)
+    a11 = surge_added_mass(ship, rho)
+    hh.A[:, 0, 0] = a11
+    hh.A_inf[0, 0] = a11
+    return hh
+
+
+def shape_id(ship, rho: float, n_stations: int = 12, n_freq: int = 64, n_panels: int = 32, top: float = 4.0) -> str:
+    """The name of a ship's hull shape: equal for geometrically similar ships (their COGs alike),
+    whose coefficients come from one solve."""
+    nd, dxl, zgl, live = hull_shape(ship, rho, n_stations)
+    return _canonical_plan(nd, dxl, zgl, live, n_freq, n_panels, top, REF_LENGTH)[-1].stem
+
+
+def canonical_hydro(nd, dxl, zgl, live, n_freq=64, n_panels=32, top=4.0, cache=True, who="") -> HullHydro:
+    """A hull shape's coefficients at the canonical size (without surge), read from or written to
+    the disk cache and kept per process."""
+    st, dx, zg, omegas, path = _canonical_plan(nd, dxl, zgl, live, n_freq, n_panels, top, REF_LENGTH)
     if cache and path in _LOADED:
         return _LOADED[path]
     if cache and path.exists():
@@ -192,14 +260,28 @@ def hull_hydro(ship, rho: float, g: float, n_stations: int = 12, n_freq: int = 6
         hh = _LOADED[path] = HullHydro(omega=d["omega"], A=d["A"], B=d["B"], A_inf=d["A_inf"],
                                        stations=d["stations"])
         return hh
-    log.info("computing the radiation coefficients of the %s hull (once per hull, about 20 s; cached in %s)",
-             ship.key, path.parent)
-    zg = ship.kg - ship.draught                       # COG above the waterline
+    log.info("computing the radiation coefficients of the %s hull (once per hull shape, about 20 s; cached in %s)",
+             who or "a", path.parent)
+    A, Bm, Ai = _strip_sums(st[live], dx, zg, omegas, REF_RHO, REF_G, n_panels)
+    hh = HullHydro(omega=omegas, A=A, B=Bm, A_inf=Ai, stations=st)
+    if cache:
+        try:
+            write_atomic(path, lambda tmp: np.savez(tmp, omega=omegas, A=A, B=Bm, A_inf=Ai, stations=st),
+                         suffix=".tmp.npz")
+            _LOADED[path] = hh
+        except OSError:
+            pass
+    return hh
+
+
+def _strip_sums(strips, dx, zg, omegas, rho, g, n_panels):
+    """The strips' 2-D coefficients integrated about the COG (``zg`` its height above the waterline)."""
+    n_freq = len(omegas)
     A = np.zeros((n_freq, 6, 6))
     Bm = np.zeros((n_freq, 6, 6))
     Ai = np.zeros((6, 6))
     done: dict[tuple, tuple] = {}
-    for x, b, t, sig in st[live]:
+    for x, b, t, sig in strips:
         k = (round(b, 12), round(t, 12), round(sig, 12))
         if k not in done:                              # the parallel middle body repeats one section
             done[k] = _section_table(b, t, sig, omegas, rho, g, n_panels)
@@ -223,15 +305,4 @@ def hull_hydro(ship, rho: float, g: float, n_stations: int = 12, n_freq: int = 6
             M[:, j, i] = M[:, i, j]
     for i, j in PAIRS:
         Ai[j, i] = Ai[i, j]
-    a11 = ship.mass / (math.pi * math.sqrt(ship.length ** 3 / vol) - 14.0)
-    A[:, 0, 0] = a11
-    Ai[0, 0] = a11
-    hh = HullHydro(omega=omegas, A=A, B=Bm, A_inf=Ai, stations=st)
-    if cache:
-        try:
-            write_atomic(path, lambda tmp: np.savez(tmp, omega=omegas, A=A, B=Bm, A_inf=Ai, stations=st),
-                         suffix=".tmp.npz")
-            _LOADED[path] = hh
-        except OSError:
-            pass
-    return hh
+    return A, Bm, Ai
