@@ -56,17 +56,17 @@ def _rel(a, d, i, j):
 def test_a_scaled_hull_has_the_directly_computed_coefficients_at_every_frequency(tanker):
     """A 30 m hull (the inland tanker scaled by 0.37, its COG moved forward) against strip theory
     solved at its own size: ω, A(ω), B(ω) and A∞ of every pair within 0.5 % at every frequency —
-    measured: to round-off (1e-15), since the panel method is exactly Froude-similar."""
+    measured: 1e-11, the shape's rounding to 12 digits (the panel method is exactly Froude-similar)."""
     scn, ship = tanker
     env = scn.environment
     om, A, B, Ai = direct(ship, env.water_density, env.gravity)
     hh = strip.hull_hydro(ship, env.water_density, env.gravity)
-    assert hh.omega == pytest.approx(om, rel=1e-12)
+    assert hh.omega == pytest.approx(om, rel=1e-10)      # the shape is keyed (and solved) to 12 digits
     worst = max(max(_rel(hh.A, A, i, j), _rel(hh.B, B, i, j), _rel(hh.A_inf[None], Ai[None], i, j))
                 for i, j in strip.PAIRS)
     print(f"\nscaled vs direct, worst pair and frequency: {worst:.2e}")
     assert worst < 0.005
-    assert worst < 1e-9                     # what it is: round-off, not an approximation
+    assert worst < 1e-9                     # what it is: round-off and the key's rounding, no approximation
 
 
 def test_the_scaled_state_space_fits_are_the_fits_of_the_ship_s_own_retardation(tanker):

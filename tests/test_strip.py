@@ -91,8 +91,8 @@ def test_a_sweep_over_fillings_speeds_and_angles_fits_each_hull_once(monkeypatch
     import collsim.pack as pack
 
     calls = []
-    real = memory._fit_hull
-    monkeypatch.setattr(memory, "_fit_hull", lambda ship, scn: calls.append(ship.key) or real(ship, scn))
+    real = memory._fit_shape
+    monkeypatch.setattr(memory, "_fit_shape", lambda ship, scn: calls.append(ship.key) or real(ship, scn))
     monkeypatch.setattr(memory, "_MEMO", {})
     base = collsim.load_scenario(BASE.parent / "model_scale_wet.toml")
     scns = [base.replace(**{"striking.tanks.0.filling": f, "collision.speed": v, "collision.angle": a})

@@ -350,7 +350,7 @@ def test_a_sweep_over_draught_counts_its_hulls_and_warns_before_computing_many(t
         assert _count_hulls(sweep(3)) == 1 + 3
         assert not caplog.records
         assert _count_hulls(sweep(MANY_HULLS)) == 1 + MANY_HULLS
-        assert len(caplog.records) == 1 and "distinct hulls" in caplog.records[0].getMessage()
+        assert len(caplog.records) == 1 and "distinct hull shapes" in caplog.records[0].getMessage()
         caplog.clear()
         assert _count_hulls(sweep(MANY_HULLS, "constant")) == 0
         assert not caplog.records
