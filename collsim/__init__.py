@@ -28,6 +28,7 @@ _LAZY = {
     "summarize": ("collsim.runner", "summarize"),
     "breach_probability": ("collsim.statistics", "breach_probability"),
     "damage_statistics": ("collsim.damage", "damage_statistics"),
+    "columns": ("collsim.io.schema", "columns"),
 }
 
 __all__ = ["__version__", "sweep", *_LAZY]

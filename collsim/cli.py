@@ -6,6 +6,7 @@
     collsim sweep SWEEP --out DIR       run a sweep into Parquet datasets and summarize it
     collsim summarize DIR               status counts and output quantiles of a sweep folder
     collsim damage DIR [--plot OUT]     damage statistics of a sweep against SOLAS and MARPOL
+    collsim columns [TABLE]             the result columns with their units and meanings
 """
 from __future__ import annotations
 
@@ -79,11 +80,21 @@ def run(scenario: str, out_dir: str, no_timeseries: bool, plot: bool, quiet: boo
         res = simulate(scn, timeseries=not no_timeseries)
     for w in caught:
         click.echo(f"warning: {w.message}", err=True)
-    paths = res.write(Path(out_dir))
+    from .plots import RUN_FIGURES
+
+    out = Path(out_dir)
+    earlier = [n for n in ("energy.parquet", "penetration.parquet", "timeseries.parquet", *RUN_FIGURES)
+               if (out / n).exists()]
+    paths = res.write(out)
     if plot:
         from .plots import write_plots
 
         paths += write_plots(res, out_dir)
+    else:
+        for name in RUN_FIGURES:                      # the folder holds one run: no figures of another
+            (out / name).unlink(missing_ok=True)
+    if earlier:
+        click.echo(f"note: {out_dir} held an earlier run ({', '.join(earlier)}); replaced by this one", err=True)
     if not quiet:
         click.echo(res.summary())
         click.echo("wrote " + ", ".join(str(p) for p in paths))
@@ -239,6 +250,21 @@ def summarize(out_dir):
     from .runner import summarize as _summarize
 
     click.echo(_summarize(out_dir))
+
+
+@main.command()
+@click.argument("table", required=False, type=click.Choice(["energy", "penetration", "timeseries"]))
+def columns(table):
+    """List the result columns (of one TABLE, or all) with their units and meanings."""
+    from .io.schema import columns as _columns
+
+    df = _columns(table)
+    for tab, part in df.groupby("table", sort=False):
+        click.echo(f"{tab}:")
+        width = max(len(c) for c in part.column)
+        for r in part.itertuples():
+            unit = f"[{r.unit}]" if r.unit else ""
+            click.echo(f"  {r.column:{width}}  {unit:8} {r.description}")
 
 
 @main.command()

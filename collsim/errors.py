@@ -20,12 +20,21 @@ class ScenarioError(CollsimError, ValueError):
 
     def __init__(self, key: str, rule: str, value=None, allowed: str | None = None):
         self.key, self.rule, self.value, self.allowed = key, rule, value, allowed
-        msg = f"{key}: {rule}"
+        msg = f"{_short(key)}: {rule}"
         if value is not None:
-            msg += f" (got {value!r})"
+            msg += f" (got {_short(repr(value))})"
         if allowed:
             msg += f"; allowed: {allowed}"
         super().__init__(msg)
+
+
+#: longest key or value an error message repeats (a 50 MB value must not become a 50 MB message)
+SHOWN = 120
+
+
+def _short(text: str) -> str:
+    text = str(text)
+    return text if len(text) <= SHOWN else f"{text[:SHOWN - 30]}… ({len(text)} characters)"
 
 
 class ScenarioFileError(CollsimError, OSError):

@@ -16,6 +16,10 @@ from pathlib import Path
 import numpy as np
 
 
+#: the figures of one run (``collsim run --plot``)
+RUN_FIGURES = ("force_penetration.png", "time_histories.png", "energy_distribution.png", "penetration_path.png")
+
+
 def _plt():
     import matplotlib
 
@@ -84,7 +88,7 @@ def write_plots(result, out_dir: str | Path) -> list[Path]:
     y0 = np.asarray(pen.path_y)[0] * 1e3 if len(pen.path_y) else 0.0
     ax.plot([x0, x0], [y0, y0 + depth * 1e3], "--", label="decoupled (Zhang, normal indentation)")
     ax.axhline(0.0, color="grey", lw=0.8)
-    ax.invert_yaxis()
+    _path_limits(ax, np.r_[np.asarray(pen.path_x) * 1e3, x0], np.r_[np.asarray(pen.path_y) * 1e3, 0.0, y0 + depth * 1e3])
     ax.set_xlabel("x of B from midship [mm]")
     ax.set_ylabel("depth into the side [mm]")
     ax.set_title(title, fontsize=9)
@@ -118,6 +122,20 @@ def _force_penetration(result, ts, title, plt, out_dir: Path) -> Path:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     return _save(fig, out_dir / "force_penetration.png", plt)
+
+
+def _path_limits(ax, xs, ys) -> None:
+    """Equal scales for the tip's path (it is a shape: x and depth in the same units), each axis at
+    least as wide as the other's data span — a path straight into the side (the symmetric case, x
+    constant to round-off) gets a sensible x range, not ±6e-9 mm. Depth grows downwards."""
+    xs, ys = xs[np.isfinite(xs)], ys[np.isfinite(ys)]
+    if not len(xs) or not len(ys):
+        return
+    span = max(np.ptp(xs), np.ptp(ys), 1e-9) * 1.1
+    cx, cy = 0.5 * (xs.min() + xs.max()), 0.5 * (ys.min() + ys.max())
+    ax.set_xlim(cx - 0.5 * span, cx + 0.5 * span)
+    ax.set_ylim(cy + 0.5 * span, cy - 0.5 * span)
+    ax.set_aspect("equal", adjustable="box")
 
 
 def _save(fig, path: Path, plt) -> Path:

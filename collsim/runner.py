@@ -305,11 +305,17 @@ def read_results(out_dir: str | Path) -> pd.DataFrame:
     out_dir = Path(out_dir)
     if not (out_dir / MANIFEST).exists():
         raise OutputError(f"{out_dir}: not a collsim sweep folder (no {MANIFEST})")
+    import pyarrow.dataset as pads
+
+    from .io.schema import attach_units
+
     frames = [pd.read_parquet(out_dir / ds) for ds in DATASETS]
     df = frames[0]
     for f in frames[1:]:
         df = df.merge(f.drop(columns=["status"]), on="case_id", how="outer", validate="one_to_one")
-    return df.sort_values("case_id", kind="stable").reset_index(drop=True)
+    df = df.sort_values("case_id", kind="stable").reset_index(drop=True)
+    attach_units(df, [pads.dataset(out_dir / ds, format="parquet").schema for ds in DATASETS])
+    return df
 
 
 QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
@@ -325,6 +331,12 @@ def summarize(out_dir: str | Path) -> str:
              f"method {m['method']}, seed {m['seed']}, sweep {m['sweep_hash']}",
              "status: " + ", ".join(f"{k} {v}" for k, v in df.status.value_counts().items())]
     ok = df[df.status == "ok"]
+    left = df.status[df.status != "ok"].value_counts()
+    if len(left):
+        lines.append(f"the quantiles below are over the {len(ok)} ok cases; left out: "
+                     + ", ".join(f"{k} {v}" for k, v in left.items())
+                     + " — often the worst cases (a bow_overrun's damage is at least what it records); "
+                       "read them with collsim.read_results")
     head = "".join(f"{f'q{int(q * 100):02d}':>11}" for q in QUANTILES)
     lines.append(f"{'(ok cases)':28}{'mean':>11}{head}{'max':>11}")
     for col, unit in (("deformation_energy", "J"), ("plastic_energy", "J"), ("max_penetration", "m"),

@@ -16,6 +16,7 @@ import pandas as pd
 
 from . import __version__
 from .io import energy_table, penetration_table, timeseries_table, write_table_atomic
+from .io.schema import attach_units
 from .kernels import layout as L
 from .kernels.layout import MEMBER_TYPES
 from .model import Scenario
@@ -189,6 +190,8 @@ def simulate(scenario: Scenario, *, timeseries: bool = True, case_id: int = 0) -
         "timeseries": timeseries_table(case_id, ts, meta),
     }
     frames = {k: v.to_pandas() for k, v in tables.items()}
+    for k, frame in frames.items():
+        attach_units(frame, [tables[k].schema])
     return Result(scenario=scenario, status=L.STATUS_NAMES[code], energy=frames["energy"],
                   penetration=frames["penetration"], timeseries=frames["timeseries"], meta=meta, _tables=tables,
                   recorded=bool(timeseries))

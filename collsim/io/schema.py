@@ -213,3 +213,36 @@ def cases_table(cases, status, meta, units: dict | None = None) -> pa.Table:
                            metadata={"unit": "1", "description": "hash of the case's full scenario"}))
     cols.append(pa.array(list(cases.scenario_hash), pa.string()))
     return pa.Table.from_arrays(cols, schema=pa.schema(fields).with_metadata(provenance(meta)))
+
+
+def columns(table: str | None = None):
+    """Every result column with its table, unit and meaning, as a DataFrame (``collsim columns``);
+    ``table``: "energy", "penetration" or "timeseries" only."""
+    import pandas as pd
+
+    schemas = {"energy": energy_schema(), "penetration": penetration_schema(), "timeseries": timeseries_schema()}
+    if table is not None and table not in schemas:
+        raise ValueError(f"table must be one of {', '.join(schemas)}, not {table!r}")
+    rows = []
+    for name, schema in schemas.items():
+        if table is not None and name != table:
+            continue
+        for f in schema:
+            md = f.metadata or {}
+            rows.append({"table": name, "column": f.name, "type": str(f.type),
+                         "unit": md.get(b"unit", b"").decode(), "description": md.get(b"description", b"").decode()})
+    return pd.DataFrame(rows)
+
+
+def attach_units(df, arrow_schemas) -> None:
+    """Put the columns' units and meanings where pandas carries them: ``df.attrs["units"]`` and
+    ``df.attrs["descriptions"]`` (dicts by column name)."""
+    units, desc = {}, {}
+    for schema in arrow_schemas:
+        for f in schema:
+            md = f.metadata or {}
+            if f.name in df.columns and f.name not in units:
+                units[f.name] = md.get(b"unit", b"").decode()
+                desc[f.name] = md.get(b"description", b"").decode()
+    df.attrs["units"] = units
+    df.attrs["descriptions"] = desc

@@ -82,13 +82,19 @@ class Solver:
         check(self)
 
 
+#: longest scenario name (it travels into every result file's metadata)
+MAX_NAME = 500
+
+
 @MODEL
 class Scenario:
     """A validated collision scenario.  All quantities SI, angles in degrees."""
 
     key: str = keyfield("")
     format: int = fld(FORMAT_VERSION, kind=int, rule=one_of(FORMAT_VERSION))
-    name: str = fld("", kind=str)
+    name: str = fld("", kind=str, rule=Rule(lambda v: len(v) <= MAX_NAME and v.isprintable(),
+                                            f"must be at most {MAX_NAME} printable characters"),
+                    doc="what the scenario is (recorded in the result files' metadata)")
     environment: Environment = dataclasses.field(default_factory=Environment, metadata=dict(kind="nested"))
     striking: Ship = dataclasses.field(metadata=dict(kind="nested"))
     struck: Ship = dataclasses.field(metadata=dict(kind="nested"))
