@@ -26,7 +26,6 @@ collisions of 1980–1990 for MARPOL): a simulated fleet is compared with them, 
 """
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -317,11 +316,11 @@ def damage_statistics(source, *, ship=None, statuses=("ok",), confidence: float 
     """
     method = None
     if isinstance(source, (str, Path)):
-        from .runner import MANIFEST, read_results
+        from .runner import read_manifest, read_results
 
         out_dir = Path(source)
         df = read_results(out_dir)
-        manifest = json.loads((out_dir / MANIFEST).read_text())
+        manifest = read_manifest(out_dir)
         method = manifest.get("method")
         base = _ship_dimensions(ship) if ship is not None else (
             {} if all(k in df for k in DIMENSIONS) else _base_dimensions(out_dir, manifest))

@@ -26,6 +26,7 @@ Executors
 from __future__ import annotations
 
 import json
+import logging
 import os
 import sys
 import time
@@ -46,6 +47,8 @@ from .kernels import layout as L
 from .pack import pack_batch
 from .statistics import PLATINGS, breach_probability
 from .design import Plan, Sweep, plan
+
+log = logging.getLogger("collsim.sweep")
 
 MANIFEST = "manifest.json"
 DATASETS = ("cases", "energy", "penetration")
@@ -103,12 +106,43 @@ def _new_manifest(sweep: Sweep, pl: Plan, chunk_size: int) -> dict:
             "chunks": _chunks(len(pl.cases), chunk_size)}
 
 
+def read_manifest(out_dir: Path) -> dict:
+    """The folder's manifest; a missing or damaged one is an OutputError that says how to recover."""
+    mpath = out_dir / MANIFEST
+    if not mpath.exists():
+        raise OutputError(f"{out_dir}: not a collsim sweep folder (no {MANIFEST})")
+    try:
+        m = json.loads(mpath.read_text())
+        if not isinstance(m, dict) or not isinstance(m.get("chunks"), list) or "sweep_hash" not in m:
+            raise ValueError("not a sweep manifest")
+        return m
+    except (ValueError, UnicodeDecodeError) as exc:
+        raise OutputError(f"{out_dir}: {MANIFEST} is damaged ({type(exc).__name__}: {str(exc)[:80]}); "
+                          f"'collsim sweep SWEEP --out {out_dir} --resume' rebuilds it from the part files") from None
+
+
+def _rebuilt_manifest(out_dir: Path, sweep: Sweep, pl: Plan, chunk_size: int) -> dict:
+    """A new manifest for a folder whose manifest is damaged: every chunk whose three part files are
+    intact and were written by this sweep is done, every other one pending (and rerun)."""
+    m = _new_manifest(sweep, pl, chunk_size)
+    for c in m["chunks"]:
+        if not _chunk_problem(out_dir, c, m["sweep_hash"], check_state=False):
+            c["state"] = "done"
+    log.warning("%s: %s was damaged; rebuilt from the part files (%d of %d chunks intact)", out_dir, MANIFEST,
+                sum(c["state"] == "done" for c in m["chunks"]), len(m["chunks"]))
+    _write_json_atomic(m, out_dir / MANIFEST)
+    return m
+
+
 def _open_manifest(out_dir: Path, sweep: Sweep, pl: Plan, chunk_size: int, resume: bool) -> dict:
     mpath = out_dir / MANIFEST
     if mpath.exists():
         if not resume:
             raise OutputError(f"{out_dir}: holds a sweep already; pass --resume to finish it, or choose a new folder")
-        m = json.loads(mpath.read_text())
+        try:
+            m = read_manifest(out_dir)
+        except OutputError:
+            return _rebuilt_manifest(out_dir, sweep, pl, chunk_size)
         for key, want in (("sweep_hash", sweep.hash), ("n_cases", len(pl.cases)), ("chunk_size", chunk_size)):
             if m.get(key) != want:
                 raise OutputError(f"{out_dir}: cannot resume: the folder's {key} is {m.get(key)!r}, this sweep's "
@@ -128,8 +162,85 @@ def _open_manifest(out_dir: Path, sweep: Sweep, pl: Plan, chunk_size: int, resum
     return m
 
 
-def _is_done(out_dir: Path, chunk: dict) -> bool:
-    return chunk["state"] == "done" and all(_part(out_dir, ds, chunk["index"]).exists() for ds in DATASETS)
+def _part_problem(out_dir: Path, ds: str, chunk: dict, sweep_hash: str) -> str | None:
+    """What is wrong with one part file of a chunk (None: present, readable, this sweep's, its rows)."""
+    import pyarrow.parquet as pq
+
+    path = _part(out_dir, ds, chunk["index"])
+    if not path.exists():
+        return f"{ds} part missing"
+    try:
+        md = pq.read_metadata(path)
+        meta = json.loads((md.metadata or {}).get(b"collsim", b"{}"))
+        ids = pq.read_table(path, columns=["case_id"]).column("case_id").to_numpy()
+    except Exception:                                  # truncated or not Parquet: any reader error
+        return f"{ds} part unreadable"
+    if meta.get("sweep_hash") != sweep_hash or meta.get("chunk") != chunk["index"]:
+        return f"{ds} part from another sweep or chunk"
+    if not np.array_equal(ids, np.arange(chunk["start"], chunk["stop"])):
+        return f"{ds} part has {len(ids)} rows, not cases {chunk['start']}…{chunk['stop'] - 1}"
+    return None
+
+
+def _chunk_problem(out_dir: Path, chunk: dict, sweep_hash: str, check_state: bool = True) -> str | None:
+    """None for a done chunk whose three part files are intact; else what is wrong ("pending" for a chunk
+    that never finished)."""
+    if check_state and chunk.get("state") != "done":
+        return "pending"
+    problems = [p for ds in DATASETS if (p := _part_problem(out_dir, ds, chunk, sweep_hash))]
+    return "; ".join(problems) or None
+
+
+def _is_done(out_dir: Path, chunk: dict, sweep_hash: str) -> bool:
+    return _chunk_problem(out_dir, chunk, sweep_hash) is None
+
+
+@dataclass(frozen=True)
+class FolderCheck:
+    """What a sweep folder holds: its intact chunks and what is wrong with the others."""
+
+    out_dir: Path
+    n_cases: int
+    n_chunks: int
+    intact: tuple[dict, ...]
+    pending: tuple[int, ...]                     # chunks that never finished
+    damaged: dict                                # chunk index → what is wrong with a chunk marked done
+
+    @property
+    def complete(self) -> bool:
+        return not self.pending and not self.damaged
+
+    def text(self) -> str:
+        done = sum(c["stop"] - c["start"] for c in self.intact)
+        parts = [f"{done} of {self.n_cases} cases in {len(self.intact)} of {self.n_chunks} intact chunks"]
+        if self.pending:
+            parts.append(f"{len(self.pending)} chunk(s) not finished ({_ranges(self.pending)})")
+        for i, what in self.damaged.items():
+            parts.append(f"chunk {i} damaged: {what}")
+        return "; ".join(parts)
+
+
+def _ranges(ids) -> str:
+    ids = sorted(ids)
+    shown = ", ".join(str(i) for i in ids[:8])
+    return shown + (f", … ({len(ids)} in all)" if len(ids) > 8 else "")
+
+
+def check_folder(out_dir: str | Path) -> FolderCheck:
+    """Check every chunk of a sweep folder: a done chunk's part files present, readable, written by this
+    sweep for this chunk, with its cases' rows."""
+    out_dir = Path(out_dir)
+    m = read_manifest(out_dir)
+    intact, pending, damaged = [], [], {}
+    for c in m["chunks"]:
+        what = _chunk_problem(out_dir, c, m["sweep_hash"])
+        if what is None:
+            intact.append(c)
+        elif what == "pending":
+            pending.append(c["index"])
+        else:
+            damaged[c["index"]] = what
+    return FolderCheck(out_dir, int(m["n_cases"]), len(m["chunks"]), tuple(intact), tuple(pending), damaged)
 
 
 def run_chunk(ship_table, ship_a, ship_b, case_table, osc_table, mem_table, ss_table, bow_table,
@@ -186,7 +297,8 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, executor: str = "local", wor
     packed = pack_batch(pl.scenarios)
     _warn_once(pl)
     m = _open_manifest(out_dir, sweep, pl, cs, resume)
-    pending = [c for c in m["chunks"] if not _is_done(out_dir, c)]
+    lock = _lock(out_dir)
+    pending = [c for c in m["chunks"] if not _is_done(out_dir, c, m["sweep_hash"])]
     bar = _progress(len(pl.cases), len(pl.cases) - sum(c["stop"] - c["start"] for c in pending), progress)
     try:
         if pending:
@@ -196,11 +308,27 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, executor: str = "local", wor
                 _run_dask(out_dir, pl, sweep, m, pending, packed, workers, scheduler, bar)
     finally:
         bar.close()
+        lock.close()
     counts = Counter()
     for c in m["chunks"]:
         counts.update(pd.read_parquet(_part(out_dir, "energy", c["index"]), columns=["status"]).status)
     return SweepReport(out_dir=out_dir, n_cases=len(pl.cases), n_chunks=len(m["chunks"]), chunks_run=len(pending),
                        status_counts=dict(counts), seconds=time.monotonic() - t0)
+
+
+def _lock(out_dir: Path):
+    """An exclusive lock on the folder for the run (``DIR/.collsim.lock``): a second sweep into the same
+    folder — two ``--resume`` at once — is refused instead of redoing every pending chunk twice."""
+    import fcntl
+
+    fh = open(out_dir / ".collsim.lock", "a")
+    try:
+        fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        fh.close()
+        raise OutputError(f"{out_dir}: another collsim sweep is running into this folder; wait for it to end "
+                          "(or stop it), then --resume") from None
+    return fh
 
 
 #: more distinct hulls than this in a memory-radiation sweep draws a notice before they are computed
@@ -300,22 +428,46 @@ def _run_dask(out_dir, pl, sweep, m, pending, packed, workers, scheduler, bar):
             cluster.close()
 
 
-def read_results(out_dir: str | Path) -> pd.DataFrame:
-    """cases ⋈ energy ⋈ penetration on case_id, sorted by case_id (one status column)."""
-    out_dir = Path(out_dir)
-    if not (out_dir / MANIFEST).exists():
-        raise OutputError(f"{out_dir}: not a collsim sweep folder (no {MANIFEST})")
-    import pyarrow.dataset as pads
+def read_results(out_dir: str | Path, partial: bool = False) -> pd.DataFrame:
+    """cases ⋈ energy ⋈ penetration on case_id, sorted by case_id (one status column).
 
+    The folder is checked first (:func:`check_folder`): an unfinished or damaged sweep is an
+    OutputError that says what is missing, unless ``partial=True``, which reads the intact chunks only
+    (``df.attrs["complete"]`` False, ``df.attrs["check"]`` the account)."""
+    out_dir = Path(out_dir)
     from .io.schema import attach_units
 
-    frames = [pd.read_parquet(out_dir / ds) for ds in DATASETS]
+    chk = check_folder(out_dir)
+    if not chk.complete and not partial:
+        raise OutputError(f"{out_dir}: the sweep is not complete — {chk.text()}; finish it with "
+                          f"'collsim sweep SWEEP --out {out_dir} --resume' (or read_results(DIR, partial=True))")
+    chunks = sorted(chk.intact, key=lambda c: c["index"])
+    frames = []
+    for ds in DATASETS:
+        parts = [pd.read_parquet(_part(out_dir, ds, c["index"])) for c in chunks]
+        frames.append(pd.concat(parts, ignore_index=True) if parts else
+                      _schema_of(out_dir, ds).empty_table().to_pandas())
     df = frames[0]
     for f in frames[1:]:
         df = df.merge(f.drop(columns=["status"]), on="case_id", how="outer", validate="one_to_one")
     df = df.sort_values("case_id", kind="stable").reset_index(drop=True)
-    attach_units(df, [pads.dataset(out_dir / ds, format="parquet").schema for ds in DATASETS])
+    attach_units(df, [_schema_of(out_dir, ds) for ds in DATASETS])
+    df.attrs["complete"] = chk.complete
+    df.attrs["check"] = chk.text()
     return df
+
+
+def _schema_of(out_dir: Path, ds: str):
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    files = sorted((out_dir / ds).glob("part-*.parquet"))
+    for f in files:
+        try:
+            return pq.read_schema(f)
+        except Exception:
+            continue
+    return pa.schema([])
 
 
 QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
@@ -324,10 +476,13 @@ QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
 def summarize(out_dir: str | Path) -> str:
     """Status counts and the distribution of the main outputs of a sweep folder."""
     out_dir = Path(out_dir)
-    df = read_results(out_dir)
-    m = json.loads((out_dir / MANIFEST).read_text())
-    done = sum(c["state"] == "done" for c in m["chunks"])
-    lines = [f"{out_dir}: {len(df)} of {m['n_cases']} cases ({done}/{len(m['chunks'])} chunks), "
+    df = read_results(out_dir, partial=True)
+    m = read_manifest(out_dir)
+    chk = check_folder(out_dir)
+    done = len(chk.intact)
+    lines = [] if chk.complete else [f"INCOMPLETE — {chk.text()}; the figures below are of the intact chunks "
+                                     f"only ('collsim sweep SWEEP --out {out_dir} --resume' finishes it)"]
+    lines += [f"{out_dir}: {len(df)} of {m['n_cases']} cases ({done}/{len(m['chunks'])} chunks), "
              f"method {m['method']}, seed {m['seed']}, sweep {m['sweep_hash']}",
              "status: " + ", ".join(f"{k} {v}" for k, v in df.status.value_counts().items())]
     ok = df[df.status == "ok"]

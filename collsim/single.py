@@ -16,6 +16,7 @@ import pandas as pd
 
 from . import __version__
 from .io import energy_table, penetration_table, timeseries_table, write_table_atomic
+from .errors import ScenarioError
 from .io.schema import attach_units
 from .kernels import layout as L
 from .kernels.layout import MEMBER_TYPES
@@ -165,16 +166,25 @@ def _meta(scenario: Scenario) -> dict:
             "seed": None}
 
 
+#: the most rows a run's time series may have (53 columns: 424 MB)
+MAX_TS_ROWS = 1_000_000
+
+
 def simulate(scenario: Scenario, *, timeseries: bool = True, case_id: int = 0) -> Result:
     """Run one scenario with the compiled kernel; returns its result tables as DataFrames."""
     from .kernels.case import simulate_case
 
+    interval = scenario.solver.output_interval
+    if timeseries and n_steps(scenario) // interval > MAX_TS_ROWS:
+        need = -(-n_steps(scenario) // MAX_TS_ROWS)
+        raise ScenarioError("solver.output_interval", f"the time series would have {n_steps(scenario) // interval:,} "
+                            f"rows, more than the {MAX_TS_ROWS:,} a run records", interval,
+                            f">= {need} (or run without the time series: --no-timeseries)")
     for msg in preflight(scenario):
         warnings.warn(msg, CollsimWarning, stacklevel=2)
     packed = pack_batch([scenario])
     out = np.zeros(L.N_OUT)
     path = np.zeros((L.PATH_N, 2))
-    interval = scenario.solver.output_interval
     n_rows = (n_steps(scenario) // interval + 2) if timeseries else 0
     ts = np.zeros((n_rows, L.N_TS))
     sa = packed.ship_table[packed.ship_a[0]]

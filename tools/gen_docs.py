@@ -44,8 +44,9 @@ STATUS_TEXT = {
     "contact_grid_exceeded": "the contact slid beyond the crush-history grid: raise `solver.contact_slide`",
     "no_contact": "the ships never touched within `solver.max_duration`",
     "sloshing_roof": "the run completed, but the sloshing reached a tank roof: the linear model was outside its range",
-    "energy_balance": "the run completed, but the energy balance residual exceeded 0.5 % of the available energy "
-                      "at some step: the fixed step did not resolve the case (refine `solver.time_step`)",
+    "energy_balance": "the energy balance residual exceeded 0.5 % of the available energy at some step: the "
+                      "fixed step did not resolve the case (refine `solver.time_step`); checked before any physical "
+                      "status, so a run that blew up and then rolled or overran gets this one",
     "glancing_angle": "not run: at this angle the first contact lies on a part of the bow that is not described (the "
                       "rim of the usable bulb, the end of the lines), so that part would strike first (`validate` and "
                       "`run` warn with the bow's range of angles)",

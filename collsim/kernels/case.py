@@ -542,7 +542,11 @@ def write_energies(out, y, case, trk, status):
     out[OUT_BALANCE] = _energy_balance(y, sa, sb, osc, e0)
     out[OUT_MAX_BALANCE] = max(trk[TR_MAX_BAL], abs(out[OUT_BALANCE]))
     out[OUT_MAX_ERR] = trk[TR_MAX_ERR]
-    if status == STATUS_OK and out[OUT_MAX_BALANCE] > BALANCE_LIMIT:
+    # numerical failure before any physical status: a case stopped at the roll limit or by an overrun
+    # with a broken energy balance did not roll or overrun, it blew up
+    if not math.isfinite(out[OUT_MAX_BALANCE]):
+        status = STATUS_NON_FINITE
+    elif status != STATUS_NON_FINITE and out[OUT_MAX_BALANCE] > BALANCE_LIMIT:
         status = STATUS_BALANCE
     if status == STATUS_OK and trk[TR_MAX_WAVE] > 1.0:
         status = STATUS_SLOSH_ROOF

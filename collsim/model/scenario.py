@@ -150,6 +150,8 @@ class Scenario:
         if self.max_duration <= 20 * dt:
             raise ScenarioError("solver.max_duration", "shorter than 20 time steps", self.max_duration,
                                 f"> {20 * dt:.4g} s")
+        _check_work(self)
+        _check_ranges(self)
 
     # ----- derived settings -----
     @property
@@ -302,6 +304,60 @@ def scenario_from_dict(data: dict) -> Scenario:
     if "format" not in data:
         raise ScenarioError("format", "missing required key", None, f"format = {FORMAT_VERSION}")
     return from_mapping(Scenario, data, "", _NESTED)
+
+
+#: the most steps a case may take (typical cases take 2 000–5 000): beyond it a case's work and memory
+#: (time series, crush history, convolution history) are out of proportion, and the inputs are
+#: almost surely not what was meant
+MAX_STEPS = 5_000_000
+#: the largest Froude number of the striking speed, v / sqrt(g·L_A): beyond it no ship sails
+MAX_FROUDE = 1.0
+#: the largest friction coefficient of the contact (steel on steel is 0.1–0.8)
+MAX_FRICTION = 2.0
+
+
+def _check_work(scn) -> None:
+    """Refuse a case whose step count is beyond MAX_STEPS, naming what drives it."""
+    dt, dur = scn.time_step, scn.max_duration
+    steps = dur / dt
+    if steps <= MAX_STEPS:
+        return
+    default_duration = FULL_SCALE_MAX_DURATION * math.sqrt(scn.struck.length / FULL_SCALE_LENGTH)
+    if scn.solver.time_step is None and not (scn.solver.max_duration is not None
+                                             and default_duration / dt <= MAX_STEPS):
+        raise ScenarioError("solver.time_step", f"the automatic step {dt:.3g} s (a hundredth of the contact period "
+                            f"2π·sqrt(m*/k_β) = {scn.contact_period:.3g} s) gives {steps:.3g} steps over "
+                            f"max_duration {dur:.4g} s, more than the {MAX_STEPS:g} a case may take: the contact is "
+                            "far too stiff for the ships (k_β grows with the crushing strength, with a·b/c of the "
+                            "bulb and as 1/sin²β towards a glancing collision.angle)", dt,
+                            f"a contact period of at least {100 * dur / MAX_STEPS:.3g} s, or set solver.time_step "
+                            f">= {dur / MAX_STEPS:.3g} s")
+    key = "solver.max_duration" if scn.solver.max_duration is not None else "solver.time_step"
+    raise ScenarioError(key, f"{steps:.3g} steps (max_duration {dur:.4g} s / time_step {dt:.3g} s), more than "
+                        f"the {MAX_STEPS:g} a case may take", scn.max_duration if key.endswith("duration") else dt,
+                        f"time_step >= {dur / MAX_STEPS:.3g} s or max_duration <= {MAX_STEPS * dt:.4g} s")
+
+
+def _check_ranges(scn) -> None:
+    """Inputs far outside what the model describes: a striking speed beyond Froude number 1, friction
+    beyond 2, a metacentric height beyond the breadth."""
+    a, b = scn.striking, scn.struck
+    v_max = MAX_FROUDE * math.sqrt(scn.environment.gravity * a.length)
+    if scn.collision.speed > v_max:
+        raise ScenarioError("collision.speed", "beyond what a ship of this length sails (Froude number "
+                            f"v/sqrt(g·L_A) = {scn.collision.speed / math.sqrt(scn.environment.gravity * a.length):.3g})",
+                            scn.collision.speed, f"<= {v_max:.4g} m/s (Froude number <= {MAX_FROUDE:g})")
+    mu = b.side.friction_coefficient
+    if mu > MAX_FRICTION:
+        raise ScenarioError("struck.side.friction_coefficient", "far beyond any contact friction", mu,
+                            f"in [0, {MAX_FRICTION:g}] (steel on steel 0.1–0.8)")
+    for ship in (a, b):
+        for name in ("gm_t", "gm_l"):
+            gm = getattr(ship, name)
+            lim = ship.breadth if name == "gm_t" else 3.0 * ship.length
+            if gm is not None and gm > lim:
+                raise ScenarioError(f"{ship.key}.{name}", "larger than a floating ship's", gm,
+                                    f"<= {lim:g} m ({'the breadth' if name == 'gm_t' else '3 L'})")
 
 
 def _check_double_hull(ship) -> None:

@@ -1,0 +1,71 @@
+"""Hostile inputs of #17, each the exact input that failed: refused by validate and run with one line
+that names the key and what would be accepted (nothing written), and a blow-up that slips past
+validation gets a numerical status, never a physical one."""
+from __future__ import annotations
+
+import re
+
+import pytest
+from click.testing import CliRunner
+
+import collsim
+from collsim.cli import main
+from collsim.errors import ScenarioError
+from helpers import SCENARIOS
+
+OBL = SCENARIOS / "model_scale_oblique_60.toml"
+
+
+def edited(tmp_path, pattern, repl):
+    text = OBL.read_text()
+    new, n = re.subn(pattern, repl, text, count=1, flags=re.M)
+    assert n == 1, pattern
+    path = tmp_path / "bad.toml"
+    path.write_text(new)
+    return path
+
+
+HOSTILE = [
+    ("angle 179.999", r"^angle = .*$", "angle = 179.999", "solver.time_step", "glancing collision.angle"),
+    ("angle 1e-6", r"^angle = .*$", "angle = 1e-6", "solver.time_step", "more than the 5e+06 a case may take"),
+    ("time_step 1e-12", r"^\[solver\]$", "[solver]\ntime_step = 1e-12", "solver.time_step", "time_step >= "),
+    ("max_duration 1e9", r"^\[solver\]$", "[solver]\nmax_duration = 1e9", "solver.max_duration", "max_duration <= "),
+    ("c 1e-9", r"^c = .*$", "c = 1e-9", "solver.time_step", "far too stiff"),
+    ("crushing strength 1e15", r"^crushing_strength = .*$", "crushing_strength = 1e15", "solver.time_step",
+     "far too stiff"),
+    ("speed 1e6", r"^speed = .*$", "speed = 1e6", "collision.speed", "Froude number <= 1"),
+    ("friction 1e6", r"^friction_coefficient = .*$", "friction_coefficient = 1e6",
+     "struck.side.friction_coefficient", "in [0, 2]"),
+    ("gm_t 1e4", r"^\[striking\]$", "[striking]\ngm_t = 1e4", "striking.gm_t", "the breadth"),
+]
+
+
+@pytest.mark.parametrize("name, pattern, repl, key, words", HOSTILE, ids=[h[0] for h in HOSTILE])
+def test_inputs_beyond_what_a_case_may_take_or_the_model_describes_are_refused(tmp_path, name, pattern, repl, key,
+                                                                               words):
+    bad = edited(tmp_path, pattern, repl)
+    for args in (["validate", str(bad)], ["run", str(bad), "--out", str(tmp_path / "out")]):
+        res = CliRunner().invoke(main, args)
+        assert res.exit_code == 2, res.output
+        line = res.output.strip()
+        assert "\n" not in line and "Traceback" not in line
+        assert line.startswith(f"error: {key}:") and words in line, line
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_long_time_series_is_refused_before_the_run_and_points_to_the_interval():
+    scn = collsim.load_scenario(OBL)
+    fine = scn.replace(**{"solver.time_step": 4e-6})          # 1.27 million steps: allowed without a time series
+    with pytest.raises(ScenarioError) as err:
+        collsim.simulate(fine, timeseries=True)
+    assert err.value.key == "solver.output_interval" and ">= 2" in str(err.value)
+
+
+def test_a_blow_up_gets_a_numerical_status_not_a_physical_one():
+    """The friction of 1e6 that ended as roll_limit with 5.7e10 J out of 4.7 J, forced past the
+    validation: the broken energy balance is seen first — status energy_balance."""
+    scn = collsim.load_scenario(OBL)
+    object.__setattr__(scn.struck.side, "friction_coefficient", 1e6)
+    res = collsim.simulate(scn, timeseries=False)
+    assert res.energy.max_energy_balance_error.iloc[0] > 1.0
+    assert res.status == "energy_balance"
