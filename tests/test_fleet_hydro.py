@@ -148,3 +148,30 @@ def test_a_froude_scaled_collision_scales_its_energies_by_lambda_to_the_fourth()
     assert e1.max_sloshing_wave_ratio == pytest.approx(e0.max_sloshing_wave_ratio, rel=1e-6)
     assert big.penetration.max_penetration.iloc[0] == pytest.approx(base.penetration.max_penetration.iloc[0] * lam,
                                                                     rel=1e-6)
+
+
+def test_the_fits_are_cached_on_disk_and_read_back_to_the_bit(tmp_path, monkeypatch):
+    """A warm run does not redo the transform and the fit (seconds): they are read from the cache, the
+    same bits as fitted; a damaged cache file is fitted again."""
+    from collsim.hydro import memory
+
+    monkeypatch.setenv("COLLSIM_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setattr(memory, "_MEMO", {})
+    scn = collsim.load_scenario(SCENARIOS / "model_scale_oblique_60.toml")
+    first = memory.retardation_fits(scn.struck, scn)
+    files = list((tmp_path / "cache" / "hydro").glob("*-fits*.npz"))
+    assert len(files) == 1
+    monkeypatch.setattr(memory, "_MEMO", {})
+    monkeypatch.setattr(memory, "fit_retardation", lambda *a, **k: pytest.fail("fitted again"))
+    again = memory.retardation_fits(scn.struck, scn)
+    assert again.keys() == first.keys()
+    for ij in first:
+        for name in ("A", "B", "C"):
+            assert np.array_equal(getattr(first[ij], name), getattr(again[ij], name))
+    files[0].write_bytes(b"damaged")
+    monkeypatch.setattr(memory, "_MEMO", {})
+    monkeypatch.undo()
+    monkeypatch.setenv("COLLSIM_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setattr(memory, "_MEMO", {})
+    third = memory.retardation_fits(scn.struck, scn)
+    assert all(np.array_equal(first[ij].C, third[ij].C) for ij in first)

@@ -17,7 +17,9 @@ import numpy as np
 from ..kernels.layout import MEM_PAIRS
 from ..model._fields import to_mapping
 from .statespace import StateSpace, fit_retardation
-from .strip import REF_G, REF_LENGTH, REF_RHO, canonical_hydro, hull_hydro, hull_shape, scale_powers
+from .._atomic import write_atomic
+from .strip import (REF_G, REF_LENGTH, REF_RHO, _cache_dir, canonical_hydro, hull_hydro, hull_shape, scale_powers,
+                    shape_id)
 
 #: order of the state-space fit of each retardation function (2 complex pole pairs)
 MEMORY_ORDER = 4
@@ -44,12 +46,40 @@ def _memoised(key: str, build):
 
 
 def _fit_shape(ship, scenario) -> dict[tuple[int, int], StateSpace]:
-    """The fits of the hull shape's canonical retardation functions (:func:`collsim.hydro.strip.canonical_hydro`)."""
-    nd, dxl, zgl, live = hull_shape(ship, scenario.environment.water_density)
+    """The fits of the hull shape's canonical retardation functions (:func:`collsim.hydro.strip.canonical_hydro`),
+    cached on disk beside the shape's coefficients (the transform and the fit take seconds; reading
+    them, milliseconds)."""
+    rho = scenario.environment.water_density
+    path = _cache_dir() / f"{shape_id(ship, rho)}-fits{MEMORY_ORDER}-v{FITS_VERSION}.npz"
+    if path.exists():
+        try:
+            return _read_fits(path)
+        except (OSError, ValueError, KeyError):
+            pass                                      # a damaged cache file: fit again
+    nd, dxl, zgl, live = hull_shape(ship, rho)
     hh = canonical_hydro(nd, dxl, zgl, live, who=ship.key)
     t = hh.time_grid()
     k = hh.retardation(t)
-    return {(i, j): fit_retardation(t, k[:, i, j], order=MEMORY_ORDER) for i, j in MEM_PAIRS if np.any(k[:, i, j])}
+    fits = {(i, j): fit_retardation(t, k[:, i, j], order=MEMORY_ORDER) for i, j in MEM_PAIRS if np.any(k[:, i, j])}
+    arrays = {"pairs": np.array(list(fits), dtype=np.int64).reshape(len(fits), 2),
+              "errors": np.array([f.error for f in fits.values()])}
+    for n, f in enumerate(fits.values()):
+        arrays[f"A{n}"], arrays[f"B{n}"], arrays[f"C{n}"] = f.A, f.B, f.C
+    try:
+        write_atomic(path, lambda tmp: np.savez(tmp, **arrays), suffix=".tmp.npz")
+    except OSError:
+        pass                                          # no cache where there is no room: fitted again next time
+    return fits
+
+
+#: the version of the cached fits' layout (part of the file name)
+FITS_VERSION = 1
+
+
+def _read_fits(path) -> dict[tuple[int, int], StateSpace]:
+    d = np.load(path)
+    return {(int(i), int(j)): StateSpace(A=d[f"A{n}"], B=d[f"B{n}"], C=d[f"C{n}"], error=float(d["errors"][n]))
+            for n, (i, j) in enumerate(d["pairs"])}
 
 
 def retardation_fits(ship, scenario) -> dict[tuple[int, int], StateSpace]:
