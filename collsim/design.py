@@ -38,7 +38,7 @@ from scipy import stats
 from scipy.stats import qmc
 
 from .checks import check_scenario
-from .errors import ScenarioError
+from .errors import ScenarioError, grouped_failures
 from .expressions import Expression, ExpressionError, evaluation_order, parse
 from .model import Scenario, scenario_from_dict
 from .model.scenario import FORMAT_VERSION, Scenario as _Scenario, apply_overrides, read_toml
@@ -500,15 +500,7 @@ def plan(sweep: Sweep, max_examples: int = 3) -> Plan:
         scenarios.append(scn)
         hashes.append(scn.hash)
     if failures:
-        n_bad = sum(len(v) for v in failures.values())
-        parts = []
-        for (key, rule, allowed), cases in failures.items():
-            ex = "; ".join(f"case {i}: " + ", ".join(f"{k} = {v:g}" for k, v in over.items())
-                           for i, over in cases[:max_examples])
-            parts.append(f"{len(cases)} × {key}: {rule}" + (f" (allowed: {allowed})" if allowed else "")
-                         + f" — e.g. {ex}")
-        raise ScenarioError("sweep.parameters", f"{n_bad} of {len(design)} cases fail validation: "
-                            + " | ".join(parts))
+        raise grouped_failures(failures, len(design), max_examples)
     cases = design.copy()
     cases.insert(0, "case_id", np.arange(len(design), dtype=np.int64))
     cases["scenario_hash"] = hashes

@@ -37,6 +37,18 @@ def _short(text: str) -> str:
     return text if len(text) <= SHOWN else f"{text[:SHOWN - 30]}… ({len(text)} characters)"
 
 
+def grouped_failures(failures: dict, n_cases: int, max_examples: int = 3) -> ScenarioError:
+    """One error for the failing cases of a sweep, grouped by rule: ``failures`` maps (key, rule,
+    allowed) to [(case index, {swept key: value})]."""
+    n_bad = sum(len(v) for v in failures.values())
+    parts = []
+    for (key, rule, allowed), cases in failures.items():
+        ex = "; ".join(f"case {i}: " + ", ".join(f"{k} = {v:g}" for k, v in over.items())
+                       for i, over in cases[:max_examples])
+        parts.append(f"{len(cases)} × {key}: {rule}" + (f" (allowed: {allowed})" if allowed else "") + f" — e.g. {ex}")
+    return ScenarioError("sweep.parameters", f"{n_bad} of {n_cases} cases fail validation: " + " | ".join(parts))
+
+
 class ScenarioFileError(CollsimError, OSError):
     """A scenario file cannot be read or is not valid TOML."""
 

@@ -22,6 +22,7 @@ import numpy as np
 
 from . import sides
 from .bows import first_contact, force_law, front_table, table_rows
+from .errors import ScenarioError, grouped_failures
 from .checks import (check_bending_step, check_liquid_inertia, check_sloshing_step, check_stability,
                      girder_mass_per_length)
 from .hydro import generalised_mass, hoerner_cd
@@ -305,8 +306,10 @@ class Packed:
                 self.osc_table, self.mem_table, self.ss_table, self.bow_table)
 
 
-def pack_batch(scenarios) -> Packed:
-    """Pack many scenarios; each distinct ship is precomputed once."""
+def pack_batch(scenarios, labels=None) -> Packed:
+    """Pack many scenarios; each distinct ship is precomputed once.  A case that fails a check only
+    packing finds (``labels``: its swept values, for the message) does not stop the others from being
+    checked: all failures are raised together, grouped by rule."""
     rows: list[np.ndarray] = []
     oscs: list[np.ndarray] = []
     mems: list[np.ndarray] = []
@@ -352,10 +355,20 @@ def pack_batch(scenarios) -> Packed:
         check_time_step(ship, rows[i], oscs[i], scn)
         return i
 
-    for scn in scenarios:
-        ia.append(ship_row(scn.striking, scn))
-        ib.append(ship_row(scn.struck, scn))
-        cases.append(pack_case(scn))
+    failures: dict[tuple, list] = {}
+    for n, scn in enumerate(scenarios):
+        try:
+            a, b, c = ship_row(scn.striking, scn), ship_row(scn.struck, scn), pack_case(scn)
+        except ScenarioError as exc:
+            if len(scenarios) == 1:
+                raise
+            failures.setdefault((exc.key, exc.rule, exc.allowed), []).append((n, labels[n] if labels else {}))
+            continue
+        ia.append(a)
+        ib.append(b)
+        cases.append(c)
+    if failures:
+        raise grouped_failures(failures, len(scenarios))
     return Packed(ship_table=np.ascontiguousarray(np.array(rows).reshape(len(rows), L.N_SHIP)),
                   ship_a=np.array(ia, dtype=np.int64), ship_b=np.array(ib, dtype=np.int64),
                   case_table=np.ascontiguousarray(np.array(cases).reshape(len(cases), L.N_CASE)),

@@ -294,7 +294,8 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, executor: str = "local", wor
     cs = chunk_size or sweep.chunk_size
     pl = plan(sweep)                                   # every case validated before anything is written
     _count_hulls(pl)
-    packed = pack_batch(pl.scenarios)
+    swept = [c for c in pl.cases.columns if c not in ("case_id", "scenario_hash")]
+    packed = pack_batch(pl.scenarios, labels=pl.cases[swept].to_dict("records"))
     _warn_once(pl)
     m = _open_manifest(out_dir, sweep, pl, cs, resume)
     lock = _lock(out_dir)
@@ -387,6 +388,10 @@ def _run_local(out_dir, pl, sweep, m, pending, packed, threads, bar):
         numba.set_num_threads(old)
 
 
+#: how long to wait for a Dask scheduler given with --scheduler [s]
+SCHEDULER_TIMEOUT = 10
+
+
 def _run_dask(out_dir, pl, sweep, m, pending, packed, workers, scheduler, bar):
     try:
         from distributed import Client, LocalCluster, as_completed
@@ -398,7 +403,11 @@ def _run_dask(out_dir, pl, sweep, m, pending, packed, workers, scheduler, bar):
     run_chunk(*packed.kernel_args(first["start"], first["start"] + 1), parallel=False)
     cluster = None
     if scheduler:
-        client = Client(scheduler)
+        try:
+            client = Client(scheduler, timeout=SCHEDULER_TIMEOUT)
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise OutputError(f"--scheduler {scheduler}: cannot connect ({str(exc)[:120]}); the folder {out_dir} "
+                              "is kept and --resume finishes it") from None
     else:
         cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
                                dashboard_address=None)

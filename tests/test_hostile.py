@@ -69,3 +69,40 @@ def test_a_blow_up_gets_a_numerical_status_not_a_physical_one():
     res = collsim.simulate(scn, timeseries=False)
     assert res.energy.max_energy_balance_error.iloc[0] > 1.0
     assert res.status == "energy_balance"
+
+
+def test_failures_only_packing_finds_are_grouped_not_one_at_a_time():
+    """Cases whose ship turns out unstable only when packed (forced past validation here): every
+    failing case is named in one grouped error, with the others still checked."""
+    import dataclasses
+
+    from collsim.pack import pack_batch
+
+    base = collsim.load_scenario(OBL)
+    scns = [base.replace(**{"collision.angle": a}) for a in (50.0, 60.0, 70.0, 80.0)]
+    for k in (1, 3):
+        unstable = dataclasses.replace(scns[k].struck, kg=0.05)
+        object.__setattr__(unstable, "kg", 5.0)            # COG far above the deck: GM < 0
+        object.__setattr__(scns[k], "struck", unstable)
+    with pytest.raises(ScenarioError) as err:
+        pack_batch(scns, labels=[{"collision.angle": s.collision.angle} for s in scns])
+    msg = str(err.value)
+    assert "2 of 4 cases fail validation: 2 × struck.kg: the ship is unstable" in msg
+    assert "case 1: collision.angle = 60" in msg and "case 3: collision.angle = 80" in msg
+
+
+@pytest.mark.slow
+def test_an_unreachable_scheduler_is_one_line_and_the_folder_resumes(tmp_path):
+    base = tmp_path / "base.toml"
+    base.write_text(OBL.read_text().replace('radiation = "memory"', 'radiation = "constant"'))
+    sweep = tmp_path / "s.toml"
+    sweep.write_text(f'format = 1\nbase = "{base.as_posix()}"\n[sweep]\nmethod = "grid"\n[sweep.parameters]\n'
+                     '"collision.angle" = { values = [60.0, 90.0] }\n')
+    out = tmp_path / "out"
+    res = CliRunner().invoke(main, ["sweep", str(sweep), "--out", str(out), "--executor", "dask",
+                                    "--scheduler", "tcp://127.0.0.1:1"])
+    assert res.exit_code == 2 and "cannot connect" in res.output and "Traceback" not in res.output
+    assert len(res.output.strip().splitlines()) == 1
+    assert not [p for p in out.rglob("*") if ".tmp" in p.name]
+    res = CliRunner().invoke(main, ["sweep", str(sweep), "--out", str(out), "--resume", "--quiet"])
+    assert res.exit_code == 0 and collsim.read_results(out).attrs["complete"]
