@@ -1,5 +1,6 @@
 """Command-line interface (thin: parse, call the library, map CollsimError to exit code 2).
 
+    collsim init FILE                   write a commented scenario file to start from
     collsim run SCENARIO --out DIR      simulate one scenario, write Parquet tables, print a summary
     collsim validate SCENARIO           check a scenario file and print its derived settings
     collsim compare SCENARIO [...]      coupled vs decoupled energies, depths and damage lengths
@@ -69,7 +70,13 @@ def main(debug: bool) -> None:
 @click.option("--quiet", is_flag=True, help="Print nothing but errors.")
 @_guard
 def run(scenario: str, out_dir: str, no_timeseries: bool, plot: bool, quiet: bool) -> None:
-    """Simulate one SCENARIO (a .toml file) and write its result tables to --out."""
+    """Simulate one SCENARIO (a .toml file) and write its result tables to --out.
+
+    \b
+    Examples:
+      collsim run scenarios/model_scale_oblique_60.toml --out results/oblique60 --plot
+      collsim run my_collision.toml --out results/mine --no-timeseries --quiet
+    """
     from .single import CollsimWarning, simulate
 
     if plot and no_timeseries:
@@ -104,7 +111,12 @@ def run(scenario: str, out_dir: str, no_timeseries: bool, plot: bool, quiet: boo
 @click.argument("scenario", type=click.Path(dir_okay=False))
 @_guard
 def validate(scenario: str) -> None:
-    """Check a SCENARIO file; print its hash and derived solver settings."""
+    """Check a SCENARIO file; print its hash and derived solver settings.
+
+    \b
+    Example:
+      collsim validate scenarios/full_scale_inland_tanker_double_hull.toml
+    """
     from .single import preflight
 
     scn = _load(scenario, announce=True)
@@ -119,7 +131,12 @@ def validate(scenario: str) -> None:
 @click.argument("scenarios", nargs=-1, required=True, type=click.Path(dir_okay=False))
 @_guard
 def compare(scenarios) -> None:
-    """Coupled vs decoupled (Zhang sticking/sliding, Minorsky) for one or more SCENARIOS."""
+    """Coupled vs decoupled (Zhang sticking/sliding, Minorsky) for one or more SCENARIOS.
+
+    \b
+    Example:
+      collsim compare scenarios/model_scale_*.toml
+    """
     from .compare import compare as _compare, format_table
 
     from .single import CollsimWarning
@@ -220,7 +237,14 @@ def _hydro_table(ship, hh, scenario) -> str:
 @click.option("--quiet", is_flag=True, help="No progress bar and no summary.")
 @_guard
 def sweep(sweep_file, out_dir, executor, workers, scheduler, resume, chunk_size, threads, quiet):
-    """Run a parametric or Monte Carlo SWEEP into Parquet datasets in --out, then summarize it."""
+    """Run a parametric or Monte Carlo SWEEP into Parquet datasets in --out, then summarize it.
+
+    \b
+    Examples:
+      collsim sweep scenarios/sweep_monte_carlo.toml --out results/mc
+      collsim sweep scenarios/sweep_monte_carlo.toml --out results/mc --resume     # after an interruption
+      collsim sweep scenarios/sweep_fleet.toml --out results/fleet --executor dask --workers 4
+    """
     from .design import load_sweep
     from .runner import run_sweep, summarize
     from .single import CollsimWarning
@@ -246,10 +270,43 @@ def sweep(sweep_file, out_dir, executor, workers, scheduler, resume, chunk_size,
 @click.argument("out_dir", metavar="DIR", type=click.Path(file_okay=False))
 @_guard
 def summarize(out_dir):
-    """Print status counts and the distribution of the main outputs of a sweep folder DIR."""
+    """Print status counts and the distribution of the main outputs of a sweep folder DIR.
+
+    \b
+    Example:
+      collsim summarize results/mc
+    """
     from .runner import summarize as _summarize
 
     click.echo(_summarize(out_dir))
+
+
+@main.command()
+@click.argument("path", type=click.Path(dir_okay=False))
+@click.option("--force", is_flag=True, help="Replace an existing file.")
+@_guard
+def init(path, force):
+    """Write a commented scenario file to PATH to start from (every key, its unit, default and rule).
+
+    \b
+    Example:
+      collsim init my_collision.toml
+      collsim validate my_collision.toml
+      collsim run my_collision.toml --out results/mine --plot
+    """
+    from ._atomic import write_atomic
+    from .errors import OutputError
+    from .template import template
+
+    p = Path(path)
+    if p.exists() and not force:
+        raise OutputError(f"{p}: exists; pass --force to replace it, or choose another name")
+    text = template()
+    try:
+        write_atomic(p, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"), suffix=".toml")
+    except OSError as exc:
+        raise OutputError(f"{p}: cannot write it: {exc.strerror or exc}") from None
+    click.echo(f"wrote {p}: edit it, then `collsim validate {p}`")
 
 
 @main.command()

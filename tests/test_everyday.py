@@ -105,3 +105,31 @@ def test_the_path_figure_of_a_straight_path_has_a_sensible_span():
     y0, y1 = ax.get_ylim()
     assert x1 - x0 == pytest.approx(22.0) and y0 - y1 == pytest.approx(22.0) and y0 > y1
     plt.close(fig)
+
+
+def test_init_writes_a_template_that_validates_and_names_every_key(tmp_path):
+    """collsim init: the file validates; uncommenting every '# key = default' line gives the same
+    scenario (the defaults in the comments are the model's); every key of the paraboloid and
+    homogeneous-side tables is named; an existing file is kept unless --force."""
+    import dataclasses
+    import re
+
+    from collsim.model import Collision, Solver
+    from collsim.template import TABLES
+
+    path = tmp_path / "mine.toml"
+    res = CliRunner().invoke(main, ["init", str(path)])
+    assert res.exit_code == 0, res.output
+    scn = collsim.load_scenario(path)
+    text = path.read_text()
+    opened = tmp_path / "opened.toml"
+    opened.write_text(re.sub(r"^# (\w+ = \S.*)$", r"\1", text, flags=re.M))
+    assert collsim.load_scenario(opened).hash == scn.hash
+    for cls in (Collision, Solver):
+        for f in dataclasses.fields(cls):
+            if f.metadata.get("kind") not in ("key", None, "nested"):
+                assert re.search(rf"^(# )?{f.name} =", text, flags=re.M), f.name
+    assert [t for t, *_ in TABLES] == [m.group(1) for m in re.finditer(r"^\[([\w.]+)\]$", text, flags=re.M)]
+    again = CliRunner().invoke(main, ["init", str(path)])
+    assert again.exit_code == 2 and "exists; pass --force" in again.output
+    assert CliRunner().invoke(main, ["init", str(path), "--force"]).exit_code == 0
