@@ -244,18 +244,46 @@ def check_folder(out_dir: str | Path) -> FolderCheck:
 
 
 def run_chunk(ship_table, ship_a, ship_b, case_table, osc_table, mem_table, ss_table, bow_table,
-              parallel: bool = True):
-    """Simulate a block of packed cases; returns (out, status, path)."""
+              parallel: bool = True, on_progress=None):
+    """Simulate a block of packed cases; returns (out, status, path).  ``on_progress(k)``, if given, is
+    called from a watcher thread with the number of cases finished since its last call (the kernel
+    writes each case's status when the case ends, and releases the GIL while it runs)."""
+    import threading
+
     from .kernels.batch import simulate_batch, simulate_batch_serial
 
     n = case_table.shape[0]
     out = np.zeros((n, L.N_OUT))
-    status = np.zeros(n, dtype=np.int64)
+    status = np.full(n, -1, dtype=np.int64)            # −1: not finished yet
     path = np.zeros((n, L.PATH_N, 2))
     fn = simulate_batch if parallel else simulate_batch_serial
-    fn(ship_table, ship_a, ship_b, np.ascontiguousarray(case_table), osc_table, mem_table, ss_table, bow_table, out,
-       status, path)
+    stop = threading.Event()
+    seen = [0]
+
+    def watch():
+        while not stop.wait(PROGRESS_PERIOD):
+            done = int(np.count_nonzero(status >= 0))
+            if done > seen[0]:
+                on_progress(done - seen[0])
+                seen[0] = done
+
+    watcher = threading.Thread(target=watch, daemon=True) if on_progress else None
+    if watcher:
+        watcher.start()
+    try:
+        fn(ship_table, ship_a, ship_b, np.ascontiguousarray(case_table), osc_table, mem_table, ss_table, bow_table,
+           out, status, path)
+    finally:
+        stop.set()
+        if watcher:
+            watcher.join()
+            if n > seen[0]:
+                on_progress(n - seen[0])
     return out, status, path
+
+
+#: how often the progress bar looks at the running chunk [s]
+PROGRESS_PERIOD = 0.25
 
 
 def _dask_chunk(ship_table, ship_a, ship_b, case_table, osc_table, mem_table, ss_table, bow_table):
@@ -381,9 +409,8 @@ def _run_local(out_dir, pl, sweep, m, pending, packed, threads, bar):
         numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
     try:
         for chunk in pending:
-            out, status, path = run_chunk(*packed.kernel_args(chunk["start"], chunk["stop"]))
+            out, status, path = run_chunk(*packed.kernel_args(chunk["start"], chunk["stop"]), on_progress=bar.update)
             _write_chunk(out_dir, pl, sweep, m, chunk, out, status, path)
-            bar.update(chunk["stop"] - chunk["start"])
     finally:
         numba.set_num_threads(old)
 

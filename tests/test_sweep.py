@@ -160,6 +160,22 @@ def test_progress_bar_counts_every_case_and_resume_starts_from_the_done_ones(tmp
     assert capsys.readouterr().err == ""
 
 
+def test_the_progress_moves_with_the_cases_within_a_chunk(monkeypatch):
+    """One chunk of 200 cases: the watcher reports finished cases while the kernel runs (several
+    updates, not one per chunk), and the updates add up to the chunk exactly."""
+    import collsim.runner as runner
+    from collsim.pack import pack_batch
+
+    monkeypatch.setattr(runner, "PROGRESS_PERIOD", 0.005)
+    base = collsim.load_scenario(BASE60).replace(**{"solver.radiation": "constant"})
+    packed = pack_batch([base.replace(**{"collision.angle": 40.0 + 0.4 * k}) for k in range(200)])
+    calls = []
+    out, status, _ = runner.run_chunk(*packed.kernel_args(), on_progress=calls.append)
+    assert sum(calls) == 200 and len(calls) > 1 and (status >= 0).all()
+    again, _, _ = runner.run_chunk(*packed.kernel_args())
+    assert np.array_equal(out, again, equal_nan=True)
+
+
 def test_existing_folder_needs_resume_and_resume_checks_the_sweep(tmp_path, grid_reference):
     sweep, _ = grid_reference
     collsim.sweep(sweep, tmp_path / "r", progress=False)
