@@ -8,6 +8,7 @@
     collsim summarize DIR               status counts and output quantiles of a sweep folder
     collsim damage DIR [--plot OUT]     damage statistics of a sweep against SOLAS and MARPOL
     collsim columns [TABLE]             the result columns with their units and meanings
+    collsim plot DIR [--out FIGDIR]     a sweep's outputs against its swept keys, and exceedance curves
 """
 from __future__ import annotations
 
@@ -307,6 +308,28 @@ def init(path, force):
     except OSError as exc:
         raise OutputError(f"{p}: cannot write it: {exc.strerror or exc}") from None
     click.echo(f"wrote {p}: edit it, then `collsim validate {p}`")
+
+
+@main.command()
+@click.argument("out_dir", metavar="DIR", type=click.Path(file_okay=False))
+@click.option("--out", "fig_dir", type=click.Path(file_okay=False), default=None,
+              help="Folder for the figures (default: DIR/figures).")
+@_guard
+def plot(out_dir, fig_dir):
+    """Draw a sweep folder DIR: each main output against each swept key, and the exceedance curves.
+
+    \b
+    Example:
+      collsim plot results/mc               # → results/mc/figures/vs_collision_angle.png, exceedance.png, …
+    """
+    from .plots import write_sweep_plots
+    from .runner import read_manifest, read_results
+
+    df = read_results(out_dir)
+    m = read_manifest(Path(out_dir))
+    swept = [k for k in m.get("parameters", []) if k in df] + [k for k in m.get("derived", {}) if k in df]
+    for path in write_sweep_plots(df, swept, fig_dir or Path(out_dir) / "figures", df.attrs.get("units")):
+        click.echo(f"wrote {path}")
 
 
 @main.command()

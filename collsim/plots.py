@@ -216,3 +216,41 @@ def write_damage_plots(ds, out_dir: str | Path) -> list[Path]:
             a.legend(fontsize=7)
         paths.append(_save(fig, out_dir / f"{column}.png", plt))
     return paths
+
+
+#: the outputs ``collsim plot DIR`` draws against the swept keys, and as exceedance curves
+SWEEP_OUTPUTS = (("deformation_energy", "deformation energy", "J"), ("max_penetration", "max. penetration", "m"),
+                 ("damage_length", "damage length", "m"))
+
+
+def write_sweep_plots(df, swept: list[str], out_dir: str | Path, units: dict | None = None) -> list[Path]:
+    """``collsim plot DIR``: each main output against each swept key (``vs_<key>.png``, the ok cases
+    as points, the others marked by status) and the exceedance curves of the outputs over the ok cases
+    (``exceedance.png``)."""
+    plt = _plt()
+    out_dir = Path(out_dir)
+    units = units or {}
+    ok = df[df.status == "ok"]
+    other = df[df.status != "ok"]
+    paths = []
+    for key in swept:
+        fig, axes = plt.subplots(1, len(SWEEP_OUTPUTS), figsize=(4.2 * len(SWEEP_OUTPUTS), 3.6))
+        for ax, (col, label, unit) in zip(axes, SWEEP_OUTPUTS):
+            ax.plot(ok[key], ok[col], ".", ms=4, label=f"ok ({len(ok)})")
+            for status, part in other.groupby("status"):
+                ax.plot(part[key], part[col], "x", ms=5, label=f"{status} ({len(part)})")
+            ax.set_xlabel(f"{key} [{units.get(key) or '–'}]")
+            ax.set_ylabel(f"{label} [{unit}]")
+            ax.grid(alpha=0.3)
+        axes[0].legend(fontsize=7)
+        paths.append(_save(fig, out_dir / f"vs_{key.replace('.', '_')}.png", plt))
+    fig, axes = plt.subplots(1, len(SWEEP_OUTPUTS), figsize=(4.2 * len(SWEEP_OUTPUTS), 3.6))
+    for ax, (col, label, unit) in zip(axes, SWEEP_OUTPUTS):
+        v = np.sort(ok[col].dropna().to_numpy())
+        if len(v):
+            ax.step(np.r_[v[0], v], np.r_[1.0, 1.0 - np.arange(1, len(v) + 1) / len(v)], where="post")
+        ax.set_xlabel(f"{label} [{unit}]")
+        ax.set_ylabel(f"probability of exceedance ({len(v)} ok cases)")
+        ax.grid(alpha=0.3)
+    paths.append(_save(fig, out_dir / "exceedance.png", plt))
+    return paths

@@ -64,6 +64,14 @@ def test_summarize_says_which_cases_its_quantiles_leave_out(tmp_path):
     assert f"over the {int((df.status == 'ok').sum())} ok cases; left out: " in text
     for k, v in left.items():
         assert f"{k} {v}" in text
+    # collsim plot draws the same folder: one figure per swept key and the exceedance curves
+    res = CliRunner().invoke(main, ["plot", str(tmp_path / "out")])
+    assert res.exit_code == 0, res.output
+    assert sorted(p.name for p in (tmp_path / "out" / "figures").iterdir()) == ["exceedance.png",
+                                                                               "vs_collision_angle.png"]
+    (tmp_path / "out" / "energy" / "part-00000.parquet").unlink()
+    res = CliRunner().invoke(main, ["plot", str(tmp_path / "out")])
+    assert res.exit_code == 2 and "not complete" in res.output
 
 
 def test_every_result_column_is_listed_with_its_unit_and_carried_by_pandas(tmp_path):
