@@ -25,7 +25,6 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import hashlib
-import itertools
 import json
 import math
 import re
@@ -45,6 +44,12 @@ from .model.scenario import FORMAT_VERSION, Scenario as _Scenario, apply_overrid
 from .model.ship import Ship, Tank
 
 METHODS = ("grid", "monte_carlo", "lhs")
+#: a { start, stop, num } axis longer than this is not expanded: its values are computed per chunk
+LAZY_AXIS = 100_000
+#: the most cases one sweep folder holds (chunk ids, manifest and checks stay tractable); beyond: split it
+MAX_CASES = 1_000_000_000
+#: a Latin hypercube is drawn whole (its strata couple all samples): at most this many
+MAX_LHS = 10_000_000
 #: the prefix of a sweep variable: a swept or derived value that only derived keys read
 VARIABLE = "var."
 DISTRIBUTIONS = {
@@ -73,6 +78,20 @@ class Parameter:
     values: tuple = ()             # grid axis values
     unit: str = ""
     integer: bool = False          # an integer scenario key (values are rounded)
+
+    @property
+    def n_values(self) -> int:
+        """Points of a grid axis."""
+        return len(self.values) if self.values or "num" not in self.spec else int(self.spec["num"])
+
+    def axis_values(self, ix: np.ndarray) -> np.ndarray:
+        """The axis at indices ``ix`` — as ``numpy.linspace`` computes it for { start, stop, num }."""
+        if self.values:
+            return np.asarray(self.values, dtype=float)[ix]
+        s = self.spec
+        start, stop, num = float(s["start"]), float(s["stop"]), int(s["num"])
+        v = start + ix * ((stop - start) / (num - 1))
+        return np.where(ix == num - 1, stop, v)
 
     def ppf(self, u: np.ndarray) -> np.ndarray:
         """Inverse CDF of the distribution at uniform numbers u ∈ (0, 1)."""
@@ -162,7 +181,7 @@ def _parse_parameter(key: str, spec: Any, method: str, base: dict) -> Parameter:
         if isinstance(num, bool) or not isinstance(num, int) or num < 1:
             raise ScenarioError(f"{path}.num", "must be an integer >= 1", num)
         return Parameter(key=key, kind="axis", spec=dict(spec), unit=unit, integer=integer,
-                         values=tuple(np.linspace(start, stop, num).tolist()))
+                         values=tuple(np.linspace(start, stop, num).tolist()) if num <= LAZY_AXIS else ())
     raise ScenarioError(path, "not an axis or a distribution", spec,
                         "{ values = [...] }, { start, stop, num } or { distribution = ..., ... }")
 
@@ -301,17 +320,34 @@ class Sweep:
     def base_scenario(self) -> Scenario:
         return scenario_from_dict(self.base)
 
-    def design(self) -> pd.DataFrame:
-        """The swept values, one row per case (columns: the dotted keys), before validation."""
+    @property
+    def n_cases(self) -> int:
+        """How many cases the sweep has (a grid: the product of its axes)."""
+        if self.method == "grid":
+            return math.prod(p.n_values for p in self.parameters)
+        return int(self.samples)
+
+    def design(self, start: int = 0, stop: int | None = None) -> pd.DataFrame:
+        """The swept values of cases start … stop − 1, one row per case (columns: the dotted keys),
+        before validation — the same rows whatever range they are asked for in: a grid row is its index
+        unravelled over the axes (the first varying slowest), a Monte Carlo row the generator's draws
+        start·d … (the generator advanced to them), a Latin hypercube drawn whole and sliced."""
+        n = self.n_cases
+        stop = n if stop is None else min(stop, n)
         keys = [p.key for p in self.parameters]
         if self.method == "grid":
-            rows = list(itertools.product(*[p.values for p in self.parameters])) if self.parameters else [()]
-            return self._derive(pd.DataFrame(rows, columns=keys, dtype=float))
+            if not self.parameters:
+                return self._derive(pd.DataFrame([()] * max(stop - start, 0), columns=keys, dtype=float))
+            ix = np.unravel_index(np.arange(start, stop), tuple(p.n_values for p in self.parameters))
+            return self._derive(pd.DataFrame({p.key: p.axis_values(i) for p, i in zip(self.parameters, ix)},
+                                             columns=keys, dtype=float))
         d = len(self.parameters)
         if self.method == "monte_carlo":
-            u = np.random.default_rng(self.seed).random((self.samples, d))
+            gen = np.random.default_rng(self.seed)
+            gen.bit_generator.advance(start * d)          # one 64-bit draw per double
+            u = gen.random((stop - start, d))
         else:
-            u = qmc.LatinHypercube(d=d, seed=np.random.default_rng(self.seed)).random(self.samples)
+            u = qmc.LatinHypercube(d=d, seed=np.random.default_rng(self.seed)).random(self.samples)[start:stop]
         u = np.clip(u, 1e-12, 1 - 1e-12)
         return self._derive(pd.DataFrame({p.key: p.ppf(u[:, j]) for j, p in enumerate(self.parameters)},
                                          columns=keys))
@@ -394,6 +430,14 @@ def sweep_from_dict(data: dict, path: Path | None = None, chunk_size: int | None
         raise ScenarioError("sweep.parameters", "missing or empty", params, "a [sweep.parameters] table")
     parsed = tuple(_parse_parameter(k, v, method, base_dict) for k, v in params.items())
     derived = _parse_derived(sw.get("derived", {}), parsed, base_dict)
+    n = math.prod(p.n_values for p in parsed) if method == "grid" else samples
+    if n > MAX_CASES:
+        what = "sweep.samples" if method != "grid" else "sweep.parameters"
+        raise ScenarioError(what, f"{n:.3g} cases, more than one sweep folder holds", n,
+                            f"at most {MAX_CASES:.0e}: split it into several sweeps (other seeds, parts of the axes)")
+    if method == "lhs" and n > MAX_LHS:
+        raise ScenarioError("sweep.samples", "a Latin hypercube is drawn whole: too many samples for one", n,
+                            f"at most {MAX_LHS:.0e} for lhs; method = 'monte_carlo' streams any number")
     source = {"format": data["format"], "base": base if isinstance(base, str) else "<inline>", "sweep": sw}
     return Sweep(path=path, base_path=base_path, base=base_dict, method=method, samples=samples, seed=seed,
                  chunk_size=cs, parameters=parsed, source=source, derived=derived)
@@ -476,9 +520,10 @@ class Plan:
     scenarios: list[Scenario]
 
 
-def plan(sweep: Sweep, max_examples: int = 3) -> Plan:
-    """Build and validate every case; a failing case refuses the whole sweep with a grouped report."""
-    design = sweep.design()
+def plan(sweep: Sweep, max_examples: int = 3, start: int = 0, stop: int | None = None) -> Plan:
+    """Build and validate the cases start … stop − 1 (default: all); a failing case refuses them with a
+    grouped report."""
+    design = sweep.design(start, stop)
     keys = list(design.columns)
     integer = {k: integer for k, (_, integer) in sweep.columns.items()}
     scenarios, hashes = [], []
@@ -495,14 +540,14 @@ def plan(sweep: Sweep, max_examples: int = 3) -> Plan:
                 check_scenario(scn)
                 checked.add(ident)
         except ScenarioError as exc:
-            failures.setdefault((exc.key, exc.rule, exc.allowed), []).append((i, over))
+            failures.setdefault((exc.key, exc.rule, exc.allowed), []).append((start + i, over))
             continue
         scenarios.append(scn)
         hashes.append(scn.hash)
     if failures:
         raise grouped_failures(failures, len(design), max_examples)
     cases = design.copy()
-    cases.insert(0, "case_id", np.arange(len(design), dtype=np.int64))
+    cases.insert(0, "case_id", np.arange(start, start + len(design), dtype=np.int64))
     cases["scenario_hash"] = hashes
     return Plan(sweep=sweep, cases=cases, scenarios=scenarios)
 

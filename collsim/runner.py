@@ -97,13 +97,53 @@ def _part(out_dir: Path, ds: str, index: int) -> Path:
     return out_dir / ds / f"part-{index:05d}.parquet"
 
 
-def _new_manifest(sweep: Sweep, pl: Plan, chunk_size: int) -> dict:
+def _new_manifest(sweep: Sweep, n_cases: int, chunk_size: int) -> dict:
     return {"format": 1, "collsim_version": __version__, "sweep_hash": sweep.hash,
             "base_scenario_hash": sweep.base_scenario.hash, "sweep_file": str(sweep.path) if sweep.path else None,
-            "sweep": sweep.source, "base": sweep.base, "seed": sweep.seed, "method": sweep.method, "n_cases": len(pl.cases),
+            "sweep": sweep.source, "base": sweep.base, "seed": sweep.seed, "method": sweep.method, "n_cases": n_cases,
             "chunk_size": chunk_size, "parameters": [p.key for p in sweep.parameters],
             "derived": {d.key: d.expression.text for d in sweep.derived},
-            "chunks": _chunks(len(pl.cases), chunk_size)}
+            "chunks": _chunks(n_cases, chunk_size)}
+
+
+#: a manifest with more chunks than this stores which are done as ranges, not chunk by chunk
+COMPACT_CHUNKS = 2000
+#: a streamed sweep rewrites its manifest at most this often [s]
+MANIFEST_PERIOD = 5.0
+
+
+def write_manifest(m: dict, out_dir: Path) -> None:
+    """Write the manifest atomically; one of many chunks as ``chunk_count`` and ``done_ranges``
+    ([[first, last], …] of chunk indices) instead of a list of chunks."""
+    doc = {k: v for k, v in m.items() if not k.startswith("_")}
+    chunks = m["chunks"]
+    if len(chunks) > COMPACT_CHUNKS:
+        ranges, first = [], None
+        for c in chunks:
+            if c["state"] == "done" and first is None:
+                first = c["index"]
+            elif c["state"] != "done" and first is not None:
+                ranges.append([first, c["index"] - 1])
+                first = None
+        if first is not None:
+            ranges.append([first, chunks[-1]["index"]])
+        doc.pop("chunks")
+        doc.update(chunk_count=len(chunks), done_ranges=ranges)
+    _write_json_atomic(doc, out_dir / MANIFEST)
+
+
+def _expand(m: dict) -> dict:
+    """A compact manifest's chunk list, as the small ones have it."""
+    if "chunks" in m:
+        return m
+    chunks = _chunks(int(m["n_cases"]), int(m["chunk_size"]))
+    if len(chunks) != int(m["chunk_count"]):
+        raise ValueError("chunk_count does not match n_cases and chunk_size")
+    for first, last in m["done_ranges"]:
+        for c in chunks[int(first):int(last) + 1]:
+            c["state"] = "done"
+    m["chunks"] = chunks
+    return m
 
 
 def read_manifest(out_dir: Path) -> dict:
@@ -113,28 +153,31 @@ def read_manifest(out_dir: Path) -> dict:
         raise OutputError(f"{out_dir}: not a collsim sweep folder (no {MANIFEST})")
     try:
         m = json.loads(mpath.read_text())
-        if not isinstance(m, dict) or not isinstance(m.get("chunks"), list) or "sweep_hash" not in m:
+        if not isinstance(m, dict) or "sweep_hash" not in m:
+            raise ValueError("not a sweep manifest")
+        m = _expand(m)
+        if not isinstance(m.get("chunks"), list):
             raise ValueError("not a sweep manifest")
         return m
-    except (ValueError, UnicodeDecodeError) as exc:
+    except (ValueError, UnicodeDecodeError, KeyError, TypeError) as exc:
         raise OutputError(f"{out_dir}: {MANIFEST} is damaged ({type(exc).__name__}: {str(exc)[:80]}); "
                           f"'collsim sweep SWEEP --out {out_dir} --resume' rebuilds it from the part files") from None
 
 
-def _rebuilt_manifest(out_dir: Path, sweep: Sweep, pl: Plan, chunk_size: int) -> dict:
+def _rebuilt_manifest(out_dir: Path, sweep: Sweep, n_cases: int, chunk_size: int) -> dict:
     """A new manifest for a folder whose manifest is damaged: every chunk whose three part files are
     intact and were written by this sweep is done, every other one pending (and rerun)."""
-    m = _new_manifest(sweep, pl, chunk_size)
+    m = _new_manifest(sweep, n_cases, chunk_size)
     for c in m["chunks"]:
         if not _chunk_problem(out_dir, c, m["sweep_hash"], check_state=False):
             c["state"] = "done"
     log.warning("%s: %s was damaged; rebuilt from the part files (%d of %d chunks intact)", out_dir, MANIFEST,
                 sum(c["state"] == "done" for c in m["chunks"]), len(m["chunks"]))
-    _write_json_atomic(m, out_dir / MANIFEST)
+    write_manifest(m, out_dir)
     return m
 
 
-def _open_manifest(out_dir: Path, sweep: Sweep, pl: Plan, chunk_size: int, resume: bool) -> dict:
+def _open_manifest(out_dir: Path, sweep: Sweep, n_cases: int, chunk_size: int, resume: bool) -> dict:
     mpath = out_dir / MANIFEST
     if mpath.exists():
         if not resume:
@@ -142,8 +185,8 @@ def _open_manifest(out_dir: Path, sweep: Sweep, pl: Plan, chunk_size: int, resum
         try:
             m = read_manifest(out_dir)
         except OutputError:
-            return _rebuilt_manifest(out_dir, sweep, pl, chunk_size)
-        for key, want in (("sweep_hash", sweep.hash), ("n_cases", len(pl.cases)), ("chunk_size", chunk_size)):
+            return _rebuilt_manifest(out_dir, sweep, n_cases, chunk_size)
+        for key, want in (("sweep_hash", sweep.hash), ("n_cases", n_cases), ("chunk_size", chunk_size)):
             if m.get(key) != want:
                 raise OutputError(f"{out_dir}: cannot resume: the folder's {key} is {m.get(key)!r}, this sweep's "
                                   f"is {want!r} (same sweep file, base scenario and chunk size are needed)")
@@ -157,8 +200,8 @@ def _open_manifest(out_dir: Path, sweep: Sweep, pl: Plan, chunk_size: int, resum
             (out_dir / ds).mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise OutputError(f"{out_dir}: cannot create the output folder: {exc.strerror or exc}") from None
-    m = _new_manifest(sweep, pl, chunk_size)
-    _write_json_atomic(m, mpath)
+    m = _new_manifest(sweep, n_cases, chunk_size)
+    write_manifest(m, out_dir)
     return m
 
 
@@ -183,10 +226,13 @@ def _part_problem(out_dir: Path, ds: str, chunk: dict, sweep_hash: str) -> str |
 
 
 def _chunk_problem(out_dir: Path, chunk: dict, sweep_hash: str, check_state: bool = True) -> str | None:
-    """None for a done chunk whose three part files are intact; else what is wrong ("pending" for a chunk
-    that never finished)."""
+    """None for a chunk whose three part files are intact (its last step, the manifest's mark, may not
+    have been written: the parts are the evidence); else what is wrong — "pending" for a chunk that
+    never finished."""
     if check_state and chunk.get("state") != "done":
-        return "pending"
+        if not all(_part(out_dir, ds, chunk["index"]).exists() for ds in DATASETS):
+            return "pending"
+        return None if _chunk_problem(out_dir, chunk, sweep_hash, check_state=False) is None else "pending"
     problems = [p for ds in DATASETS if (p := _part_problem(out_dir, ds, chunk, sweep_hash))]
     return "; ".join(problems) or None
 
@@ -298,8 +344,11 @@ def _meta(sweep: Sweep, m: dict, chunk: dict) -> dict:
             "chunk": chunk["index"]}
 
 
-def _write_chunk(out_dir, pl: Plan, sweep, m, chunk, out, status, path):
-    s, e = chunk["start"], chunk["stop"]
+def _write_chunk(out_dir, pl: Plan, sweep, m, chunk, out, status, path, lazy: bool = False):
+    """Write a chunk's three part files, then mark it done in the manifest (``lazy``: at most every
+    MANIFEST_PERIOD seconds — a chunk whose parts are intact counts as done whatever the manifest says)."""
+    off = int(pl.cases.case_id.iloc[0]) if len(pl.cases) else 0     # a plan of this chunk only, or of all cases
+    s, e = chunk["start"] - off, chunk["stop"] - off
     ids = pl.cases.case_id.to_numpy()[s:e]
     meta = _meta(sweep, m, chunk)
     units = {k: unit for k, (unit, _) in sweep.columns.items()}
@@ -308,7 +357,10 @@ def _write_chunk(out_dir, pl: Plan, sweep, m, chunk, out, status, path):
     write_table_atomic(energy_table(ids, status, out, dec, meta), _part(out_dir, "energy", chunk["index"]))
     write_table_atomic(penetration_table(ids, status, out, path, meta), _part(out_dir, "penetration", chunk["index"]))
     chunk["state"] = "done"
-    _write_json_atomic(m, out_dir / MANIFEST)
+    now = time.monotonic()
+    if not lazy or now - m.get("_written", 0.0) > MANIFEST_PERIOD:
+        write_manifest(m, out_dir)
+        m["_written"] = now
 
 
 def run_sweep(sweep: Sweep, out_dir: str | Path, *, executor: str = "local", workers: int | None = None,
@@ -320,12 +372,14 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, executor: str = "local", wor
     if executor not in ("local", "dask"):
         raise ScenarioError("--executor", "unknown executor", executor, "'local' or 'dask'")
     cs = chunk_size or sweep.chunk_size
+    if sweep.n_cases > PLAN_AHEAD:
+        return _run_streaming(sweep, out_dir, cs, executor, resume, threads, progress, t0)
     pl = plan(sweep)                                   # every case validated before anything is written
     _count_hulls(pl)
     swept = [c for c in pl.cases.columns if c not in ("case_id", "scenario_hash")]
     packed = pack_batch(pl.scenarios, labels=pl.cases[swept].to_dict("records"))
     _warn_once(pl)
-    m = _open_manifest(out_dir, sweep, pl, cs, resume)
+    m = _open_manifest(out_dir, sweep, len(pl.cases), cs, resume)
     lock = _lock(out_dir)
     pending = [c for c in m["chunks"] if not _is_done(out_dir, c, m["sweep_hash"])]
     bar = _progress(len(pl.cases), len(pl.cases) - sum(c["stop"] - c["start"] for c in pending), progress)
@@ -342,6 +396,49 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, executor: str = "local", wor
     for c in m["chunks"]:
         counts.update(pd.read_parquet(_part(out_dir, "energy", c["index"]), columns=["status"]).status)
     return SweepReport(out_dir=out_dir, n_cases=len(pl.cases), n_chunks=len(m["chunks"]), chunks_run=len(pending),
+                       status_counts=dict(counts), seconds=time.monotonic() - t0)
+
+
+#: a sweep of more cases than this is planned, validated, packed and run chunk by chunk (memory
+#: proportional to a chunk); smaller ones are validated whole before anything is written
+PLAN_AHEAD = 200_000
+
+
+def _run_streaming(sweep: Sweep, out_dir: Path, cs: int, executor: str, resume: bool, threads, progress,
+                   t0: float) -> SweepReport:
+    """A large sweep chunk by chunk: the first chunk validated before the folder is made (a broken sweep
+    writes nothing), every later one as it comes; a later chunk with invalid cases stops the sweep with
+    the grouped report, the chunks before it kept."""
+    import numba
+
+    if executor != "local":
+        raise ScenarioError("--executor", f"a sweep of more than {PLAN_AHEAD:,} cases streams on the local "
+                            "executor only (for now)", executor, "--executor local, or split the sweep")
+    n = sweep.n_cases
+    first = plan(sweep, start=0, stop=min(cs, n))
+    _warn_once(first)
+    m = _open_manifest(out_dir, sweep, n, cs, resume)
+    lock = _lock(out_dir)
+    counts: Counter = Counter()
+    old = numba.get_num_threads()
+    if threads:
+        numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
+    pending = [c for c in m["chunks"] if not _is_done(out_dir, c, m["sweep_hash"])]
+    bar = _progress(n, n - sum(c["stop"] - c["start"] for c in pending), progress)
+    try:
+        for chunk in pending:
+            pl = first if chunk["start"] == 0 else plan(sweep, start=chunk["start"], stop=chunk["stop"])
+            swept = [c for c in pl.cases.columns if c not in ("case_id", "scenario_hash")]
+            packed = pack_batch(pl.scenarios, labels=pl.cases[swept].to_dict("records"))
+            out, status, path = run_chunk(*packed.kernel_args(), on_progress=bar.update)
+            _write_chunk(out_dir, pl, sweep, m, chunk, out, status, path, lazy=True)
+            counts.update(L.STATUS_NAMES[int(k)] for k in status)
+    finally:
+        write_manifest(m, out_dir)
+        numba.set_num_threads(old)
+        bar.close()
+        lock.close()
+    return SweepReport(out_dir=out_dir, n_cases=n, n_chunks=len(m["chunks"]), chunks_run=len(pending),
                        status_counts=dict(counts), seconds=time.monotonic() - t0)
 
 
@@ -490,6 +587,7 @@ def read_results(out_dir: str | Path, partial: bool = False) -> pd.DataFrame:
     attach_units(df, [_schema_of(out_dir, ds) for ds in DATASETS])
     df.attrs["complete"] = chk.complete
     df.attrs["check"] = chk.text()
+    df.attrs["intact_chunks"] = len(chk.intact)
     return df
 
 
@@ -514,10 +612,10 @@ def summarize(out_dir: str | Path) -> str:
     out_dir = Path(out_dir)
     df = read_results(out_dir, partial=True)
     m = read_manifest(out_dir)
-    chk = check_folder(out_dir)
-    done = len(chk.intact)
-    lines = [] if chk.complete else [f"INCOMPLETE — {chk.text()}; the figures below are of the intact chunks "
-                                     f"only ('collsim sweep SWEEP --out {out_dir} --resume' finishes it)"]
+    done = df.attrs["intact_chunks"]
+    lines = [] if df.attrs["complete"] else [f"INCOMPLETE — {df.attrs['check']}; the figures below are of the "
+                                             f"intact chunks only ('collsim sweep SWEEP --out {out_dir} --resume' "
+                                             "finishes it)"]
     lines += [f"{out_dir}: {len(df)} of {m['n_cases']} cases ({done}/{len(m['chunks'])} chunks), "
              f"method {m['method']}, seed {m['seed']}, sweep {m['sweep_hash']}",
              "status: " + ", ".join(f"{k} {v}" for k, v in df.status.value_counts().items())]
