@@ -64,7 +64,9 @@ def test_a_long_time_series_is_refused_before_the_run_and_points_to_the_interval
 def test_a_blow_up_gets_a_numerical_status_not_a_physical_one():
     """The friction of 1e6 that ended as roll_limit with 5.7e10 J out of 4.7 J, forced past the
     validation: the broken energy balance is seen first — status energy_balance."""
-    scn = collsim.load_scenario(OBL)
+    import copy
+
+    scn = copy.deepcopy(collsim.load_scenario(OBL))        # a private copy: validated objects are shared
     object.__setattr__(scn.struck.side, "friction_coefficient", 1e6)
     res = collsim.simulate(scn, timeseries=False)
     assert res.energy.max_energy_balance_error.iloc[0] > 1.0
@@ -78,8 +80,10 @@ def test_failures_only_packing_finds_are_grouped_not_one_at_a_time():
 
     from collsim.pack import pack_batch
 
+    import copy
+
     base = collsim.load_scenario(OBL)
-    scns = [base.replace(**{"collision.angle": a}) for a in (50.0, 60.0, 70.0, 80.0)]
+    scns = [copy.deepcopy(base.replace(**{"collision.angle": a})) for a in (50.0, 60.0, 70.0, 80.0)]
     for k in (1, 3):
         unstable = dataclasses.replace(scns[k].struck, kg=0.05)
         object.__setattr__(unstable, "kg", 5.0)            # COG far above the deck: GM < 0
