@@ -15,9 +15,15 @@ import tempfile
 from pathlib import Path
 from typing import Callable
 
+from .errors import OutputError
 
-class FolderError(OSError):
-    """The target folder cannot be created or written to."""
+
+class FolderError(OutputError):
+    """The target folder cannot be created or written to (read-only, full, …): a one-line error for
+    the CLI, an OSError for callers that handle those."""
+
+    def __str__(self) -> str:
+        return f"{self.filename}: cannot write there: {self.strerror}"
 
 
 @functools.cache
@@ -41,8 +47,10 @@ def write_atomic(path: str | Path, write: Callable[[str], None], suffix: str = "
         write(tmp)
         os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
+        if isinstance(exc, OSError) and not isinstance(exc, OutputError) and exc.errno is not None:
+            raise FolderError(exc.errno, exc.strerror or str(exc), str(path.parent)) from None   # disk full, …
         raise
     return path

@@ -25,6 +25,7 @@ Executors
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import os
@@ -193,7 +194,8 @@ def _open_manifest(out_dir: Path, sweep: Sweep, n_cases: int, chunk_size: int, r
         return m
     if resume:
         raise OutputError(f"{out_dir}: no sweep to resume there (no {MANIFEST})")
-    if out_dir.exists() and any(out_dir.iterdir()):
+    if out_dir.exists() and any(p.name not in (*DATASETS, ".collsim.lock") or (p.is_dir() and any(p.iterdir()))
+                                for p in out_dir.iterdir()):
         raise OutputError(f"{out_dir}: exists and is not empty; choose a new folder")
     try:
         for ds in DATASETS:
@@ -201,7 +203,13 @@ def _open_manifest(out_dir: Path, sweep: Sweep, n_cases: int, chunk_size: int, r
     except OSError as exc:
         raise OutputError(f"{out_dir}: cannot create the output folder: {exc.strerror or exc}") from None
     m = _new_manifest(sweep, n_cases, chunk_size)
-    write_manifest(m, out_dir)
+    try:
+        write_manifest(m, out_dir)
+    except OutputError:                                 # e.g. a full disk: leave a folder a rerun can use
+        for ds in DATASETS:
+            with contextlib.suppress(OSError):
+                (out_dir / ds).rmdir()
+        raise
     return m
 
 

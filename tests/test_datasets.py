@@ -116,3 +116,47 @@ def test_two_sweeps_into_one_folder_at_once_are_refused(reference, tmp_path):
         assert not (out / "energy" / "part-00001.parquet").exists()
     resume(reference[0], out)                                   # released: it goes on
     same(out, reference[1])
+
+
+def _fail_on(monkeypatch, nth, module_attr):
+    """Make the nth call of a writer raise 'No space left on device' (a full disk)."""
+    import errno
+
+    module, name = module_attr
+    real = getattr(module, name)
+    calls = [0]
+
+    def writer(*a, **k):
+        calls[0] += 1
+        if calls[0] == nth:
+            raise OSError(errno.ENOSPC, "No space left on device")
+        return real(*a, **k)
+
+    monkeypatch.setattr(module, name, writer)
+
+
+def test_a_full_disk_is_one_line_leaves_no_temporary_file_and_the_folder_resumes(reference, tmp_path, monkeypatch):
+    import collsim.io.parquet as parquet
+
+    out = tmp_path / "full"
+    _fail_on(monkeypatch, 5, (parquet.pq, "write_table"))          # the second chunk's energy part
+    res = CliRunner().invoke(main, ["sweep", str(reference[0]), "--out", str(out), "--quiet"])
+    assert res.exit_code == 2 and "No space left on device" in res.output and "Traceback" not in res.output
+    assert len(res.output.strip().splitlines()) == 1
+    assert not [p for p in out.rglob("*") if ".tmp" in p.name or p.name.startswith(".part")]
+    monkeypatch.undo()
+    resume(reference[0], out)
+    same(out, reference[1])
+
+
+def test_a_full_disk_before_the_manifest_leaves_a_folder_a_rerun_can_use(reference, tmp_path, monkeypatch):
+    import collsim.runner as runner
+
+    out = tmp_path / "full"
+    _fail_on(monkeypatch, 1, (runner.json, "dump"))
+    res = CliRunner().invoke(main, ["sweep", str(reference[0]), "--out", str(out), "--quiet"])
+    assert res.exit_code == 2 and "cannot write there: No space left on device" in res.output
+    monkeypatch.undo()
+    res = CliRunner().invoke(main, ["sweep", str(reference[0]), "--out", str(out), "--quiet"])
+    assert res.exit_code == 0, res.output
+    same(out, reference[1])
