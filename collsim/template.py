@@ -40,13 +40,14 @@ TABLES = [
 ]
 
 
-def _toml(v) -> str:
+def toml_value(v) -> str:
+    """A value as TOML (numbers, strings, booleans, lists)."""
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, str):
         return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
     if isinstance(v, (list, tuple)):
-        return "[" + ", ".join(_toml(x) for x in v) + "]"
+        return "[" + ", ".join(toml_value(x) for x in v) + "]"
     return repr(float(v)) if isinstance(v, float) else str(v)
 
 
@@ -64,7 +65,7 @@ def template() -> str:
              "# collision at 60°; replace the values with your ships'.",
              "# Check it with `collsim validate FILE`, run it with `collsim run FILE --out DIR`.",
              f"format = {EXAMPLE['format']}",
-             f"name = {_toml(EXAMPLE['name'])}", ""]
+             f"name = {toml_value(EXAMPLE['name'])}", ""]
     for table, cls, skip in TABLES:
         values = _lookup(table)
         lines.append(f"[{table}]")
@@ -74,9 +75,9 @@ def template() -> str:
                 continue
             note = "; ".join(x for x in (_allowed(f.metadata), f.metadata.get("doc")) if x)
             if f.name in values:
-                lines.append(f"{f.name} = {_toml(values[f.name])}    # {note}")
+                lines.append(f"{f.name} = {toml_value(values[f.name])}    # {note}")
             elif f.default is not dataclasses.MISSING and f.default is not None and f.default != ():
-                lines.append(f"# {f.name} = {_toml(f.default)}    # {note}")
+                lines.append(f"# {f.name} = {toml_value(f.default)}    # {note}")
             else:
                 lines.append(f"# {f.name} =    # {note} (optional)")
         lines.append("")

@@ -147,14 +147,7 @@ def heave_added_mass_infinite(sec, rho: float) -> float:
 
 def to_toml(d: dict) -> str:
     """A scenario mapping written back as TOML (tables, arrays of tables, numbers, strings, lists)."""
-    def val(v):
-        if isinstance(v, bool):
-            return "true" if v else "false"
-        if isinstance(v, str):
-            return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
-        if isinstance(v, (list, tuple)):
-            return "[" + ", ".join(val(x) for x in v) + "]"
-        return repr(v)
+    from collsim.template import toml_value as val
 
     lines: list[str] = []
 
