@@ -22,3 +22,17 @@ def test_quick_benchmark_runs_and_reports(tmp_path):
     assert abs(data["reference_agreement"]["deformation_energy_rel"]) < 0.01
     assert data["sweep"]["dask_same_dataset"] is True
     print(res.stdout)
+
+
+def test_quick_family_benchmark_runs_and_reports_every_member(tmp_path):
+    from benchmarks.family import MEMBERS
+
+    out = tmp_path / "family.json"
+    res = subprocess.run([sys.executable, "-m", "benchmarks.family", "--quick", "--json", str(out)], cwd=ROOT,
+                         capture_output=True, text=True, timeout=900)
+    assert res.returncode == 0, res.stdout + res.stderr
+    data = json.loads(out.read_text())
+    assert [r["member"] for r in data["members"]] == [m[0] for m in MEMBERS]
+    for r in data["members"]:
+        assert r["ok"] == r["cases"] and r["us_per_step"] > 0 and r["cost_p95_ms"] >= r["cost_median_ms"]
+    print(res.stdout)
