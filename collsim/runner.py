@@ -381,7 +381,7 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, executor: str = "local", wor
         raise ScenarioError("--executor", "unknown executor", executor, "'local' or 'dask'")
     cs = chunk_size or sweep.chunk_size
     if sweep.n_cases > PLAN_AHEAD:
-        return _run_streaming(sweep, out_dir, cs, executor, resume, threads, progress, t0)
+        return _run_streaming(sweep, out_dir, cs, executor, resume, threads, progress, t0, workers, scheduler)
     pl = plan(sweep)                                   # every case validated before anything is written
     _count_hulls(pl)
     swept = [c for c in pl.cases.columns if c not in ("case_id", "scenario_hash")]
@@ -413,15 +413,12 @@ PLAN_AHEAD = 200_000
 
 
 def _run_streaming(sweep: Sweep, out_dir: Path, cs: int, executor: str, resume: bool, threads, progress,
-                   t0: float) -> SweepReport:
+                   t0: float, workers=None, scheduler=None) -> SweepReport:
     """A large sweep chunk by chunk: the first chunk validated before the folder is made (a broken sweep
     writes nothing), every later one as it comes; a later chunk with invalid cases stops the sweep with
     the grouped report, the chunks before it kept."""
     import numba
 
-    if executor != "local":
-        raise ScenarioError("--executor", f"a sweep of more than {PLAN_AHEAD:,} cases streams on the local "
-                            "executor only (for now)", executor, "--executor local, or split the sweep")
     n = sweep.n_cases
     first = plan(sweep, start=0, stop=min(cs, n))
     _warn_once(first)
@@ -433,14 +430,22 @@ def _run_streaming(sweep: Sweep, out_dir: Path, cs: int, executor: str, resume: 
         numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
     pending = [c for c in m["chunks"] if not _is_done(out_dir, c, m["sweep_hash"])]
     bar = _progress(n, n - sum(c["stop"] - c["start"] for c in pending), progress)
+    def packed_chunk(chunk):
+        pl = first if chunk["start"] == 0 else plan(sweep, start=chunk["start"], stop=chunk["stop"])
+        swept = [c for c in pl.cases.columns if c not in ("case_id", "scenario_hash")]
+        return pl, pack_batch(pl.scenarios, labels=pl.cases[swept].to_dict("records"))
+
+    def done(chunk, pl, out, status, path):
+        _write_chunk(out_dir, pl, sweep, m, chunk, out, status, path, lazy=True)
+        counts.update(L.STATUS_NAMES[int(k)] for k in status)
+
     try:
-        for chunk in pending:
-            pl = first if chunk["start"] == 0 else plan(sweep, start=chunk["start"], stop=chunk["stop"])
-            swept = [c for c in pl.cases.columns if c not in ("case_id", "scenario_hash")]
-            packed = pack_batch(pl.scenarios, labels=pl.cases[swept].to_dict("records"))
+        if executor == "dask" and pending:
+            _stream_dask(out_dir, pending, packed_chunk, done, workers, scheduler, bar, m["sweep_hash"])
+        for chunk in pending if executor != "dask" else ():
+            pl, packed = packed_chunk(chunk)
             out, status, path = run_chunk(*packed.kernel_args(), on_progress=bar.update)
-            _write_chunk(out_dir, pl, sweep, m, chunk, out, status, path, lazy=True)
-            counts.update(L.STATUS_NAMES[int(k)] for k in status)
+            done(chunk, pl, out, status, path)
     finally:
         write_manifest(m, out_dir)
         numba.set_num_threads(old)
@@ -448,6 +453,41 @@ def _run_streaming(sweep: Sweep, out_dir: Path, cs: int, executor: str, resume: 
         lock.close()
     return SweepReport(out_dir=out_dir, n_cases=n, n_chunks=len(m["chunks"]), chunks_run=len(pending),
                        status_counts=dict(counts), seconds=time.monotonic() - t0)
+
+
+def _stream_dask(out_dir, pending, packed_chunk, done, workers, scheduler, bar, sweep_hash):
+    """Hand a large sweep's chunks to a Dask cluster as they are planned: at most two per worker in
+    flight, each with its own packed tables; the client writes each chunk as it comes back."""
+    from distributed import as_completed
+
+    client, cluster = _dask_client(out_dir, workers, scheduler)
+    try:
+        slots = 2 * max(1, len(client.scheduler_info().get("workers", {})) or (workers or 1))
+        queue = iter(pending)
+        flying: dict = {}
+        ac = as_completed()
+
+        def submit():
+            chunk = next(queue, None)
+            if chunk is None:
+                return
+            pl, packed = packed_chunk(chunk)
+            fut = client.submit(_dask_chunk, *packed.kernel_args(), pure=False, retries=3,
+                                key=f"collsim-{sweep_hash}-{chunk['index']}-{time.time_ns()}")
+            flying[fut] = (chunk, pl)
+            ac.add(fut)
+
+        for _ in range(slots):
+            submit()
+        for fut in ac:
+            chunk, pl = flying.pop(fut)
+            done(chunk, pl, *fut.result())
+            bar.update(chunk["stop"] - chunk["start"])
+            submit()
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
 
 
 def _lock(out_dir: Path):
@@ -524,15 +564,13 @@ def _run_local(out_dir, pl, sweep, m, pending, packed, threads, bar):
 SCHEDULER_TIMEOUT = 10
 
 
-def _run_dask(out_dir, pl, sweep, m, pending, packed, workers, scheduler, bar):
+def _dask_client(out_dir, workers, scheduler):
+    """(client, cluster or None): a local cluster of ``workers`` processes, or the one at ``scheduler``."""
     try:
-        from distributed import Client, LocalCluster, as_completed
+        from distributed import Client, LocalCluster
     except ImportError:
         raise ScenarioError("--executor", "the Dask executor needs dask and distributed", "dask",
                             "pip install 'collsim[dask]'") from None
-    # compile (or load from the on-disk cache) in the parent before fanning out
-    first = pending[0]
-    run_chunk(*packed.kernel_args(first["start"], first["start"] + 1), parallel=False)
     cluster = None
     if scheduler:
         try:
@@ -544,6 +582,16 @@ def _run_dask(out_dir, pl, sweep, m, pending, packed, workers, scheduler, bar):
         cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
                                dashboard_address=None)
         client = Client(cluster)
+    return client, cluster
+
+
+def _run_dask(out_dir, pl, sweep, m, pending, packed, workers, scheduler, bar):
+    from distributed import as_completed
+
+    # compile (or load from the on-disk cache) in the parent before fanning out
+    first = pending[0]
+    run_chunk(*packed.kernel_args(first["start"], first["start"] + 1), parallel=False)
+    client, cluster = _dask_client(out_dir, workers, scheduler)
     try:
         ship_table = client.scatter(packed.ship_table, broadcast=True)
         osc_table = client.scatter(packed.osc_table, broadcast=True)

@@ -99,3 +99,15 @@ def test_what_one_folder_cannot_hold_is_refused_at_once(const_base):
             sweep_from_dict({"format": 1, "base": const_base, "sweep": over})
         assert err.value.key == key and ("split it" in str(err.value) or "monte_carlo" in str(err.value))
     assert time.monotonic() - t0 < 10
+
+
+@pytest.mark.slow
+def test_a_streamed_sweep_on_dask_writes_the_same_dataset(const_base, tmp_path, monkeypatch):
+    """The chunks of a large sweep handed to a local Dask cluster as they are planned: the dataset of
+    the whole-plan local run."""
+    sw = mc(const_base, samples=22, chunk=3)
+    collsim.sweep(sw, tmp_path / "whole", progress=False)
+    monkeypatch.setattr(runner, "PLAN_AHEAD", 10)
+    rep = collsim.sweep(sw, tmp_path / "dask", executor="dask", workers=2, progress=False)
+    assert rep.chunks_run == 8 and sum(rep.status_counts.values()) == 22
+    pd.testing.assert_frame_equal(collsim.read_results(tmp_path / "whole"), collsim.read_results(tmp_path / "dask"))
