@@ -35,7 +35,7 @@ HOSTILE = [
      "far too stiff"),
     ("speed 1e6", r"^speed = .*$", "speed = 1e6", "collision.speed", "Froude number <= 1"),
     ("friction 1e6", r"^friction_coefficient = .*$", "friction_coefficient = 1e6",
-     "struck.side.friction_coefficient", "in [0, 2]"),
+     "struck.side.friction_coefficient", "in [0, 10]"),
     ("gm_t 1e4", r"^\[striking\]$", "[striking]\ngm_t = 1e4", "striking.gm_t", "the breadth"),
 ]
 

@@ -312,8 +312,9 @@ def scenario_from_dict(data: dict) -> Scenario:
 MAX_STEPS = 5_000_000
 #: the largest Froude number of the striking speed, v / sqrt(g·L_A): beyond it no ship sails
 MAX_FROUDE = 1.0
-#: the largest friction coefficient of the contact (steel on steel is 0.1–0.8)
-MAX_FRICTION = 2.0
+#: the largest friction coefficient of the contact (steel on steel is 0.1–0.8; the sticking limit of the
+#: decoupled models is reached well below 10)
+MAX_FRICTION = 10.0
 
 
 def _check_work(scn) -> None:
@@ -340,7 +341,7 @@ def _check_work(scn) -> None:
 
 def _check_ranges(scn) -> None:
     """Inputs far outside what the model describes: a striking speed beyond Froude number 1, friction
-    beyond 2, a metacentric height beyond the breadth."""
+    beyond 10, a metacentric height beyond the breadth."""
     a, b = scn.striking, scn.struck
     v_max = MAX_FROUDE * math.sqrt(scn.environment.gravity * a.length)
     if scn.collision.speed > v_max:
@@ -350,7 +351,7 @@ def _check_ranges(scn) -> None:
     mu = b.side.friction_coefficient
     if mu > MAX_FRICTION:
         raise ScenarioError("struck.side.friction_coefficient", "far beyond any contact friction", mu,
-                            f"in [0, {MAX_FRICTION:g}] (steel on steel 0.1–0.8)")
+                            f"in [0, {MAX_FRICTION:g}] (steel on steel 0.1–0.8; above about 1 the contact sticks)")
     for ship in (a, b):
         for name in ("gm_t", "gm_l"):
             gm = getattr(ship, name)
