@@ -101,7 +101,7 @@ def run(scenario: str, out_dir: str, no_timeseries: bool, plot: bool, quiet: boo
     else:
         for name in RUN_FIGURES:                      # the folder holds one run: no figures of another
             (out / name).unlink(missing_ok=True)
-    if earlier:
+    if earlier and not quiet:
         click.echo(f"note: {out_dir} held an earlier run ({', '.join(earlier)}); replaced by this one", err=True)
     if not quiet:
         click.echo(res.summary())
