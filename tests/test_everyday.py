@@ -23,9 +23,9 @@ def test_a_run_into_a_folder_with_an_earlier_run_replaces_it_whole(tmp_path):
     assert r1.exit_code == 0, r1.output
     assert (out / "force_penetration.png").exists()
     (out / "notes.txt").write_text("mine")
-    r2 = CliRunner().invoke(main, ["run", OBL, "--out", str(out), "--no-timeseries", "--quiet"])
+    r2 = CliRunner().invoke(main, ["run", OBL, "--out", str(out), "--no-timeseries"])
     assert r2.exit_code == 0, r2.output
-    assert "held an earlier run" in r2.output
+    assert "held an earlier run" in r2.output                 # said on stderr (not with --quiet)
     assert sorted(p.name for p in out.iterdir()) == ["energy.parquet", "notes.txt", "penetration.parquet"]
     meta = pq.read_schema(out / "energy.parquet").metadata
     assert collsim.load_scenario(OBL).hash.encode() in b" ".join(meta.values())
