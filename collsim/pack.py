@@ -308,8 +308,8 @@ class Packed:
 
 def pack_batch(scenarios, labels=None) -> Packed:
     """Pack many scenarios; each distinct ship is precomputed once.  A case that fails a check only
-    packing finds (``labels``: its swept values, for the message) does not stop the others from being
-    checked: all failures are raised together, grouped by rule."""
+    packing finds (``labels``: a DataFrame of the cases' swept values, read for the message only) does
+    not stop the others from being checked: all failures are raised together, grouped by rule."""
     rows: list[np.ndarray] = []
     oscs: list[np.ndarray] = []
     mems: list[np.ndarray] = []
@@ -362,7 +362,8 @@ def pack_batch(scenarios, labels=None) -> Packed:
         except ScenarioError as exc:
             if len(scenarios) == 1:
                 raise
-            failures.setdefault((exc.key, exc.rule, exc.allowed), []).append((n, labels[n] if labels else {}))
+            label = labels.iloc[n].to_dict() if labels is not None else {}
+            failures.setdefault((exc.key, exc.rule, exc.allowed), []).append((n, label))
             continue
         ia.append(a)
         ib.append(b)

@@ -384,8 +384,7 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, executor: str = "local", wor
         return _run_streaming(sweep, out_dir, cs, executor, resume, threads, progress, t0, workers, scheduler)
     pl = plan(sweep)                                   # every case validated before anything is written
     _count_hulls(pl)
-    swept = [c for c in pl.cases.columns if c not in ("case_id", "scenario_hash")]
-    packed = pack_batch(pl.scenarios, labels=pl.cases[swept].to_dict("records"))
+    packed = _pack(pl)
     _warn_once(pl)
     m = _open_manifest(out_dir, sweep, len(pl.cases), cs, resume)
     lock = _lock(out_dir)
@@ -417,23 +416,18 @@ def _run_streaming(sweep: Sweep, out_dir: Path, cs: int, executor: str, resume: 
     """A large sweep chunk by chunk: the first chunk validated before the folder is made (a broken sweep
     writes nothing), every later one as it comes; a later chunk with invalid cases stops the sweep with
     the grouped report, the chunks before it kept."""
-    import numba
-
     n = sweep.n_cases
     first = plan(sweep, start=0, stop=min(cs, n))
     _warn_once(first)
     m = _open_manifest(out_dir, sweep, n, cs, resume)
     lock = _lock(out_dir)
     counts: Counter = Counter()
-    old = numba.get_num_threads()
-    if threads:
-        numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
     pending = [c for c in m["chunks"] if not _is_done(out_dir, c, m["sweep_hash"])]
     bar = _progress(n, n - sum(c["stop"] - c["start"] for c in pending), progress)
+
     def packed_chunk(chunk):
         pl = first if chunk["start"] == 0 else plan(sweep, start=chunk["start"], stop=chunk["stop"])
-        swept = [c for c in pl.cases.columns if c not in ("case_id", "scenario_hash")]
-        return pl, pack_batch(pl.scenarios, labels=pl.cases[swept].to_dict("records"))
+        return pl, _pack(pl)
 
     def done(chunk, pl, out, status, path):
         _write_chunk(out_dir, pl, sweep, m, chunk, out, status, path, lazy=True)
@@ -442,13 +436,13 @@ def _run_streaming(sweep: Sweep, out_dir: Path, cs: int, executor: str, resume: 
     try:
         if executor == "dask" and pending:
             _stream_dask(out_dir, pending, packed_chunk, done, workers, scheduler, bar, m["sweep_hash"])
-        for chunk in pending if executor != "dask" else ():
-            pl, packed = packed_chunk(chunk)
-            out, status, path = run_chunk(*packed.kernel_args(), on_progress=bar.update)
-            done(chunk, pl, out, status, path)
+        with _kernel_threads(threads):
+            for chunk in pending if executor != "dask" else ():
+                pl, packed = packed_chunk(chunk)
+                out, status, path = run_chunk(*packed.kernel_args(), on_progress=bar.update)
+                done(chunk, pl, out, status, path)
     finally:
         write_manifest(m, out_dir)
-        numba.set_num_threads(old)
         bar.close()
         lock.close()
     return SweepReport(out_dir=out_dir, n_cases=n, n_chunks=len(m["chunks"]), chunks_run=len(pending),
@@ -546,18 +540,31 @@ def _warn_once(pl: Plan):
                 warnings.warn(f"{msg} (reported once for the sweep)", CollsimWarning, stacklevel=3)
 
 
-def _run_local(out_dir, pl, sweep, m, pending, packed, threads, bar):
+@contextlib.contextmanager
+def _kernel_threads(threads: int | None):
+    """The local kernel's thread count for the block (``--threads``), restored after it."""
     import numba
 
     old = numba.get_num_threads()
     if threads:
         numba.set_num_threads(max(1, min(threads, numba.config.NUMBA_NUM_THREADS)))
     try:
+        yield
+    finally:
+        numba.set_num_threads(old)
+
+
+def _pack(pl: Plan):
+    """Pack a plan's cases; a failure names each case by its swept values."""
+    swept = [c for c in pl.cases.columns if c not in ("case_id", "scenario_hash")]
+    return pack_batch(pl.scenarios, labels=pl.cases[swept])
+
+
+def _run_local(out_dir, pl, sweep, m, pending, packed, threads, bar):
+    with _kernel_threads(threads):
         for chunk in pending:
             out, status, path = run_chunk(*packed.kernel_args(chunk["start"], chunk["stop"]), on_progress=bar.update)
             _write_chunk(out_dir, pl, sweep, m, chunk, out, status, path)
-    finally:
-        numba.set_num_threads(old)
 
 
 #: how long to wait for a Dask scheduler given with --scheduler [s]

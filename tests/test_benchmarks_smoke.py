@@ -10,29 +10,29 @@ from helpers import ROOT
 pytestmark = pytest.mark.slow
 
 
-def test_quick_benchmark_runs_and_reports(tmp_path):
-    out = tmp_path / "bench.json"
-    res = subprocess.run([sys.executable, "-m", "benchmarks", "--quick", "--json", str(out)], cwd=ROOT,
+def quick(module, out):
+    """Run ``python -m MODULE --quick --json OUT``; its stdout and the JSON it wrote."""
+    res = subprocess.run([sys.executable, "-m", module, "--quick", "--json", str(out)], cwd=ROOT,
                          capture_output=True, text=True, timeout=900)
     assert res.returncode == 0, res.stdout + res.stderr
-    data = json.loads(out.read_text())
+    return res.stdout, json.loads(out.read_text())
+
+
+def test_quick_benchmark_runs_and_reports(tmp_path):
+    stdout, data = quick("benchmarks", tmp_path / "bench.json")
     for key in ("machine", "throughput", "limit", "scaling_cases", "sweep", "convergence", "reference_agreement"):
         assert key in data
     # the reference is an implementation of the same physics: it must agree with the kernel
     assert abs(data["reference_agreement"]["deformation_energy_rel"]) < 0.01
     assert data["sweep"]["dask_same_dataset"] is True
-    print(res.stdout)
+    print(stdout)
 
 
 def test_quick_family_benchmark_runs_and_reports_every_member(tmp_path):
     from benchmarks.family import MEMBERS
 
-    out = tmp_path / "family.json"
-    res = subprocess.run([sys.executable, "-m", "benchmarks.family", "--quick", "--json", str(out)], cwd=ROOT,
-                         capture_output=True, text=True, timeout=900)
-    assert res.returncode == 0, res.stdout + res.stderr
-    data = json.loads(out.read_text())
+    stdout, data = quick("benchmarks.family", tmp_path / "family.json")
     assert [r["member"] for r in data["members"]] == [m[0] for m in MEMBERS]
     for r in data["members"]:
         assert r["ok"] == r["cases"] and r["us_per_step"] > 0 and r["cost_p95_ms"] >= r["cost_median_ms"]
-    print(res.stdout)
+    print(stdout)

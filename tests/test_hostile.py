@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import re
 
+import pandas as pd
 import pytest
 from click.testing import CliRunner
 
@@ -89,7 +90,7 @@ def test_failures_only_packing_finds_are_grouped_not_one_at_a_time():
         object.__setattr__(unstable, "kg", 5.0)            # COG far above the deck: GM < 0
         object.__setattr__(scns[k], "struck", unstable)
     with pytest.raises(ScenarioError) as err:
-        pack_batch(scns, labels=[{"collision.angle": s.collision.angle} for s in scns])
+        pack_batch(scns, labels=pd.DataFrame({"collision.angle": [s.collision.angle for s in scns]}))
     msg = str(err.value)
     assert "2 of 4 cases fail validation: 2 × struck.kg: the ship is unstable" in msg
     assert "case 1: collision.angle = 60" in msg and "case 3: collision.angle = 80" in msg
