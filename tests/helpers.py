@@ -69,7 +69,8 @@ class ContactHarness:
         initial_state(self.sa, self.sb, self.cp, self.y0)
         self.gg = np.zeros(L.N_GRID)
         nu, nw = grid_geometry(self.sa, self.sb, self.cp, self.gg)
-        self.grid = np.full((nu, nw), VIRGIN)
+        self.grid = np.full((nu, nw, L.N_GRID_FIELDS), VIRGIN)
+        self.grid[:, :, L.GR_SECTION] = 0.0
         self.held = np.zeros(L.N_HELD)
         self.diag = np.zeros(L.N_DIAG)
         self.Rs = np.zeros((L.N_ROT, 3, 3))
@@ -99,7 +100,7 @@ class ContactHarness:
     def crushed_volume(self):
         """Σ over columns of crushed length along the column × cell area [m3]."""
         cosa = -self.gg[L.GG_D0 + 1]       # N·d0 with N = (0, -1, 0)
-        d = np.where(self.grid > 0, self.grid, 0.0)
+        d = np.where(self.grid[..., L.GR_DEPTH] > 0, self.grid[..., L.GR_DEPTH] * self.grid[..., L.GR_SECTION], 0.0)
         return float(d.sum() / cosa * self.gg[L.GG_DU] * self.gg[L.GG_DW])
 
 

@@ -196,6 +196,38 @@ def test_a_stem_pressed_normally_into_a_virgin_side_gives_sigma_times_its_cut_ar
     assert -f0[1] == pytest.approx(expected, rel=0.02)
 
 
+@pytest.mark.parametrize("delta", [0.3, 0.8, 1.6])
+def test_a_deck_rising_into_the_side_crushes_it_with_sigma_times_its_area(delta):
+    """The bow's deck is a face too (docs/model.md §4.1).  The stem driven to δ while rising by half a
+    cell: the immersed surface, front and deck, is closed but for its cut by the side plane, so the
+    uniform pressure on it has no vertical resultant (the divergence theorem; to 1 % of σ_c·A_deck,
+    where pressed level the force on B is −σ_c·A_deck, the test above) and the normal force is still
+    σ_c·A_cut.  At a pose lifted from the pressed one, the deck alone acts: rising, it pushes the
+    side up with σ_c × its area inside the side (against the same pose sinking; 1 %) — with
+    P(δ_l) = σ_c·δ_l per unit length of its cut, δ_l the front's depth at the deck's height."""
+    scn = stem_only_scenario(**{"solver.contact_cell": [0.025, 0.075]})
+    sigma = scn.struck.side.crushing_strength
+    lid = sigma * deck_area_closed_form(scn, delta)
+    up = np.array([0.0, 0.0, 1.0])
+    h = ContactHarness(scn)
+    for k in range(1, 9):
+        f, _ = h.eval(h.state(shift=h.axis * delta * k / 8 + up * 0.0375 * k / 8,
+                              vel=h.axis * 1.0 + up * 0.0375 / delta))
+    assert abs(f[2]) < 0.01 * lid
+    assert -f[1] == pytest.approx(sigma * cut_area_closed_form(scn, delta), rel=0.01)
+    lifted = {}
+    for dz in (0.01, 0.03, 0.06):
+        h = ContactHarness(scn)
+        for k in range(1, 9):
+            h.eval(h.state(shift=h.axis * delta * k / 8, vel=h.axis * 1.0))
+        for sgn in (1.0, -1.0):
+            lifted[dz, sgn] = h.eval(h.state(shift=h.axis * delta + up * dz, vel=h.axis * 1.0 + up * 0.1 * sgn),
+                                     update=False)[0][2]
+        assert lifted[dz, 1.0] - lifted[dz, -1.0] == pytest.approx(lid, rel=0.01)
+    print(f"\nδ {delta}: σ·A_deck {lid:.6g} N; rising: vertical force {f[2]:.4g} N; lifted, the deck alone: "
+          + ", ".join(f"{lifted[dz, 1.0] - lifted[dz, -1.0]:.6g} N" for dz in (0.01, 0.03, 0.06)))
+
+
 def test_the_force_law_of_the_decoupled_estimate_is_the_same_cut_area():
     """collsim.bows.ForceLaw (the decoupled models' and the step's force law) against the closed form."""
     scn = stem_only_scenario()

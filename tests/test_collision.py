@@ -1,5 +1,6 @@
 """Whole-collision oracles: the symmetric closed form, energy balance and time-step convergence of
 every shipped scenario, friction stick/slip, status codes."""
+import copy
 import math
 
 import numpy as np
@@ -7,7 +8,9 @@ import pytest
 
 import collsim
 from collsim.kernels import layout as L
-from helpers import SCENARIO_FILES, scenario
+from collsim.model import scenario_from_dict
+from collsim.model.scenario import read_toml
+from helpers import SCENARIO_FILES, SCENARIOS, scenario
 
 SHIPPED = SCENARIO_FILES
 
@@ -216,27 +219,18 @@ def test_the_midpoint_contact_is_second_order_and_the_held_force_first():
     assert err["midpoint"][1] < err["midpoint"][0] / 3 or err["midpoint"][0] < 1e-4
 
 
-#: a known gap (docs/model.md §4 "Side models"): a table bow pressed deep into a side whose pressure
-#: drops with depth, while the ships pitch and yaw, does less crushing work than Σ p_k·V_k of its crush
-#: history (+2.4 % at 96 elements, +2.9 % at 48; 5 → 0.4 MPa at 0.65 m: +8.6 / +7.5 % at 48 / 96; a
-#: straight quasi-static push +1.2 %, the full-scale paraboloid +0.14 %)
-LAYERED_TABLE_BOW_GAP = pytest.mark.xfail(strict=True, reason="layered side and table bow: crushing work "
-                                          "2.4 % below Σ p·V (docs/model.md §4)")
-CRUSHING_CASES = [pytest.param(p, marks=LAYERED_TABLE_BOW_GAP) if p.stem == "full_scale_layered_double_side" else p
-                  for p in SHIPPED]
-
-
-@pytest.mark.parametrize("path", CRUSHING_CASES, ids=[p.stem for p in SHIPPED])
+@pytest.mark.parametrize("path", SHIPPED, ids=[p.stem for p in SHIPPED])
 def test_crushing_work_equals_crushing_strength_times_crushed_volume(path):
     """The geometric check the energy balance cannot make: the work of the crushing tractions against
     σ_c × the crushed volume recorded by the crush history (a layered side: Σ p_k × the volume
     crushed in layer k), at the default step.  The force held at
-    the step's start does 1.7–6.4 % less work than the volume it crushes (1.7 % for the full-scale
-    bulb-and-stem case with its 90 steps of contact); the midpoint force closes it to the contact's
-    spatial resolution (second order in the element size: 0.4–1.4 % at the default 48 elements,
-    0.1–0.35 % at 96, used here).  The check must tell the two apart: the held force's deficit beyond
-    three times the midpoint's tolerance."""
+    the step's start does 1.3–6.4 % less work than the volume it crushes (1.3 and 1.7 % for the
+    full-scale bulb-and-stem cases with their 90 steps of contact); the midpoint force closes it to the
+    contact's spatial resolution (second order in the element size: 0.4–1.4 % at the default 48
+    elements, 0.03–0.35 % at 96, used here).  The check must tell the two apart: the held force's
+    deficit beyond three times the midpoint's own error and beyond 1 %."""
     scn = collsim.load_scenario(path).replace(**{"solver.contact_elements": 96})
+    ratios = {}
     for mode, tol in (("midpoint", 0.005), ("step", None)):
         res = collsim.simulate(scn.replace(**{"solver.contact_update": mode}), timeseries=False)
         e = res.energy.iloc[0]
@@ -246,11 +240,46 @@ def test_crushing_work_equals_crushing_strength_times_crushed_volume(path):
             assert members == pytest.approx(sv, rel=1e-12)
         else:                                   # a layered side: Σ p_k·V_k (tests/test_sides.py)
             sv = members
-        ratio = res.energy.iloc[0].crushing_work / sv - 1
+        ratio = ratios[mode] = res.energy.iloc[0].crushing_work / sv - 1
         if tol is not None:
             assert abs(ratio) < tol
-        else:
-            assert ratio < -3 * 0.005     # the check sees the held force's error
+        else:                             # the check sees the held force's error
+            assert ratio < -max(3 * abs(ratios["midpoint"]), 0.01)
+
+
+TWO_LAYERS = [{"depth": [0.0, 0.65], "pressure": 5.0e6, "member": "outer_shell"},
+              {"depth": [0.65, 12.0], "pressure": 0.4e6, "member": "web_frames"}]
+
+
+@pytest.mark.parametrize("over", [
+    {"striking.bow.entrance_angle": 45.0, "struck.side": {"model": "homogeneous", "crushing_strength": 1.0e6}},
+    {"collision.angle": 60.0, "struck.side": {"model": "homogeneous", "crushing_strength": 1.0e6}},
+    {"struck.side": {"model": "homogeneous", "crushing_strength": 2.0e6}},
+    {"struck.side": {"model": "layers", "layers": TWO_LAYERS}},
+], ids=["blunt_stem", "oblique", "soft", "two_layers"])
+def test_a_bulb_and_stem_bow_buried_to_its_deck_crushes_what_it_records(over):
+    """A bulb-and-stem bow driven deep into a soft side (no friction: it goes deeper), where the ships
+    heave and pitch with the stem buried to the deck: the crushing work against Σ p × the crushed
+    volume of the crush history, at the default 48 elements.  When a bow's deck rose into the side,
+    the columns it entered counted their whole section (−15 % for the blunt stem, −6 % oblique, −4 % soft,
+    −9.5 % two layers, non-convergent) while the deck did no work; with the section fraction recorded and
+    the deck a face (docs/model.md §4.1) the two agree to the contact's resolution (≤ 0.3 %)."""
+    d = copy.deepcopy(read_toml(SCENARIOS / "full_scale_layered_double_side.toml"))
+    for dotted, v in over.items():
+        node = d
+        *head, last = dotted.split(".")
+        for k in head:
+            node = node[k]
+        node[last] = v
+    d["struck"]["side"].update({"friction_coefficient": 0.0, "springback": 0.02})
+    res = collsim.simulate(scenario_from_dict(d), timeseries=False)
+    e = res.energy.iloc[0]
+    members = sum(e[f"member_energy_{m}"] for m in L.MEMBER_TYPES)
+    print(f"\n{over}: work {e.crushing_work:.6g} J, Σ p·V {members:.6g} J ({100 * (e.crushing_work / members - 1):+.3f} %), "
+          f"δ_max {res.penetration.iloc[0].max_penetration:.3f} m")
+    assert res.status == "ok"
+    assert res.penetration.iloc[0].max_penetration > 3.0           # the stem is in the side to its deck
+    assert e.crushing_work == pytest.approx(members, rel=0.005)
 
 
 def test_a_glancing_angle_gets_its_own_status_and_a_warning():

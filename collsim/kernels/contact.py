@@ -17,8 +17,11 @@ bulb's axis at t = 0 (``d0``) and laid out on the plane normal to it::
           |  |  |##|##|  |      ## = columns under the bulb's current footprint
           |  +--+--+--+--+           (only the bounding box of the immersed cap is visited)
           |  |##|##|##|##|
-          +-----------------> e1        grid[i, j] = deepest depth (normal to the side) that the
-                                        bulb's front face ever reached in column (i, j)
+          +-----------------> e1        grid[i, j, GR_DEPTH] = deepest depth (normal to the side) that the
+                                        bulb's front face ever reached in column (i, j);
+                                        grid[i, j, GR_SECTION] = the part of the column's section crushed
+                                        (< 1 only where a table bow's deck or lowest line crossed
+                                        it: ``lid_load``)
 
 Each column meets the bulb's front face once (it is a graph over the plane normal to its axis, as
 long as the relative rotation of the ships stays well below the paraboloid's rim slope); the face
@@ -72,10 +75,10 @@ import numba
 
 from ._jit import jit
 from .complementary import mode_shape
-from .sides import (cell_half_extents, depth_share, has_members, layer_pressure, layer_volumes, mean_pressure,
+from .sides import (cell_half_extents, cumulative_pressure, depth_share, has_members, layer_pressure, layer_volumes, mean_pressure,
                     member_pressure, rupture_begin, rupture_end)
 from .fronts import edge_fraction, face_point_table, grid_box, table_deepest, table_footprint, table_heights
-from .layout import (BOW_TABLE, BT_XREF, CS_BEYOND, CS_DOFF, CS_TABLE, CS_PEN, SH_BOW_SHAPE, N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
+from .layout import (BOW_TABLE, GR_DEPTH, GR_SECTION, BT_XREF, CS_BEYOND, CS_DOFF, CS_TABLE, CS_PEN, SH_BOW_SHAPE, N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
                      CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VISITED,
                      CD_VN, CP_BREACH_OUTER, CP_DT, CP_LAYERS, CP_MEMBER_W, CP_MIDPOINT_CONTACT, CP_MU,
                      CS_LAYER_TMP, CS_LAYER_V0, MAX_LAYERS, CP_SIGMA, CP_SPEED, CP_SPRINGBACK, CS_ACTIVE, CS_ALPHA, CS_CF, CS_CM,
@@ -435,8 +438,9 @@ def front_point(fr, bw, uc, wc, table):
 def column_element(i, j, fr, bw, cp, table, layered):
     """The element of column (i, j): where the bow's front meets the column and how much of the cell
     lies below the side plane.  Returns (found, depth, cov, s, sq, qx, qy, qz − z_t, pz, s_u, s_w,
-    s_uu, s_ww, G_y, G_z, h_yy, h_yz, h_zz, dz_lo, dz_hi, cov_load) (dz_lo, dz_hi: :func:`front_point`;
-    cov_load: the crushing coverage, :func:`traction_parts`); ``found`` is False without a face on the
+    s_uu, s_ww, G_y, G_z, h_yy, h_yz, h_zz, dz_lo, dz_hi, cov_load, edge) (dz_lo, dz_hi, edge:
+    :func:`front_point`; cov_load: the crushing coverage, :func:`traction_parts`); ``found`` is False
+    without a face on the
     described bow between keel and deck, and then cov is −1 if the front beyond the described bow is in
     the side."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
@@ -454,7 +458,7 @@ def column_element(i, j, fr, bw, cp, table, layered):
             beyond = (found and margin < 0.0 and edge > 0.0 and z_keel <= pz <= z_deck
                       and depth_o + uc * ne1 + wc * ne2 + s * cosa > 0.0)
         return (False, 0.0, -1.0 if beyond else 0.0, s, sq, qx, qy, qzr, pz, 0.0, 0.0, 0.0, 0.0, Gy, Gz, hyy,
-                hyz, hzz, dz_lo, dz_hi, 0.0)
+                hyz, hzz, dz_lo, dz_hi, 0.0, 0.0)
     depth = depth_o + uc * ne1 + wc * ne2 + s * cosa
     cov, su, sw, suu, sww, dm, eps = coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table)
     cov_load = cov
@@ -468,7 +472,8 @@ def column_element(i, j, fr, bw, cp, table, layered):
     if table and edge < 1.0:
         cov *= edge
         cov_load *= edge
-    return True, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz, dz_lo, dz_hi, cov_load
+    return (True, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz, dz_lo, dz_hi, cov_load,
+            edge)
 
 
 @jit(inline="always")
@@ -531,6 +536,63 @@ def element_load(i, j, fr, vreg, dold, depth, cov, cov_load, s, sq, qx, qy, qzr,
                                             ge2z + sw * gd0z)
     return (True, damaged, pres * smag, qx, qy, qz, -pres * area + ftx, -pres * Gy * area + fty,
             -pres * Gz * area + ftz, ftx, fty, ftz, -pc, -pc * Gy, -pc * Gz, xlo, xhi, zlo, zhi, m_crush, pz + kg_b)
+
+
+#: what lid_load returns when no lid crushes
+NO_LID = (False, 0.0, 0.0, 0.0, 0.0, 0.0, math.inf, -math.inf, math.inf, -math.inf)
+
+
+@jit(inline="always")
+def lid_load(i, j, fr, depth, sw, dz_lo, dz_hi, s, qx, qy, qzr, pz, bw, cp, layered):
+    """A table bow's deck or lowest line as a face (docs/model.md §4.1 "The deck and the lowest line"):
+    the bow's horizontal lid crosses the cell of column (i, j), whose face point lies at ``depth``, and
+    has moved into a part of the column's section not crushed before (the caller's test: the part of
+    the cell within the bow's heights, ``edge``, exceeds the recorded one, ``grid[i, j, GR_SECTION]``).  While
+    the lid moves outwards (up for the deck, down for the lowest line) it crushes the column's
+    material between the side plane and the front at the lid's height, δ_l (the face point's depth
+    carried to that height along the face, ``sw`` its slope along the column per unit w): the force
+    on A is −n·P(δ_l)·Δu·Δw/(cos α·Δz),
+    n = ±z_A the lid's outward normal, P = ∫_0^δ p the side's cumulative pressure (a double hull's
+    webs and stringers at the face point included), Δz the cell's height in A's frame — so that its
+    work over a rise Δz·Δe is P × the section Δe·Δu·Δw/cos α it crushes, the volume the crush
+    history records.  Applied at the middle of the column's crushed length; no friction (a choice,
+    docs/model.md).  Returns (crushing, N, the point (3), the force along z_A, the extents x_lo,
+    x_hi, z_lo, z_hi (B frame) of the section it crushes)."""
+    (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
+     ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
+    dzc = abs(e12) * du + abs(e22) * dw
+    if not (depth > 0.0 and dzc > 0.0):
+        return NO_LID
+    if dz_hi < 0.5 * dzc:               # the deck crosses the cell
+        n = 1.0
+        z_lid = dz_hi
+    elif -dz_lo < 0.5 * dzc:            # the lowest line crosses it
+        n = -1.0
+        z_lid = dz_lo
+    else:
+        return NO_LID
+    qz = qzr + zt
+    if not n * (u0z + wx * qy - wy * qx) > 0.0:          # the lid's vertical velocity relative to B
+        return NO_LID
+    rate = e22 + sw * da2                                # the face point's height per unit w
+    if abs(rate) > 1e-6:
+        depth = max(depth + z_lid * (ne2 + cosa * sw) / rate, 0.0)
+    uc = u0 + (i + 0.5) * du
+    wc = w0 + (j + 0.5) * dw
+    if layered:
+        p_cum = cumulative_pressure(cp, bw, int(cp[CP_LAYERS]), depth)
+        if has_members(cp):
+            p_cum += members_at(fr, cp, uc, wc, s, pz) * min(depth, cp[CP_MEMBER_W])
+    else:
+        p_cum = sigma * depth
+    half = 0.5 * depth / cosa
+    N = p_cum * du * dw / (cosa * dzc)
+    px = gox + uc * ge1x + wc * ge2x + (s - half) * gd0x + lcg_b
+    hx = 0.5 * (abs(ge1x) * du + abs(ge2x) * dw) + abs(gd0x) * half
+    zl = pz + kg_b + z_lid
+    return (True, N, qx - half * da0, qy - half * da1, qz - half * da2, -n * N, px - hx, px + hx,
+            min(zl, pz + kg_b), max(zl, pz + kg_b))
 
 
 @jit(inline="always")
@@ -603,16 +665,32 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, cp, tabl
     for i in range(i0, i1):
         for j in range(j0, j1):
             (found, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz,
-             hzz, dz_lo, dz_hi, cov_load) = column_element(i, j, fr, bw, cp, table, layered)
+             hzz, dz_lo, dz_hi, cov_load, edge) = column_element(i, j, fr, bw, cp, table, layered)
             if not found:
                 if table and cov < 0.0:
                     beyond += 1
                 continue
-            dold = grid[i, j]
-            if update and depth > dold:
-                grid[i, j] = depth                # the crush history
+            dold = grid[i, j, GR_DEPTH]
+            fold = grid[i, j, GR_SECTION]
+            if update:                            # the crush history: depth, crushed part of the section
+                if depth > dold:
+                    grid[i, j, GR_DEPTH] = depth
+                if depth > 0.0 and edge > fold:
+                    grid[i, j, GR_SECTION] = edge
             if cov <= 0.0:
                 continue
+            if table and edge < 1.0 and edge > fold:      # a lid (deck, lowest line) into the section
+                lid, dn, qx_, qy_, qz_, fz, xlo, xhi, zlo, zhi = lid_load(i, j, fr, depth, sw, dz_lo, dz_hi, s, qx,
+                                                                         qy, qzr, pz, bw, cp, layered)
+                if lid:
+                    nsum += dn
+                    cFx, cFy, cFz, cMx, cMy, cMz = _accumulate(cFx, cFy, cFz, cMx, cMy, cMz, qx_, qy_, qz_, 0.0,
+                                                               0.0, fz)
+                    Fx, Fy, Fz, Mx, My, Mz = _accumulate(Fx, Fy, Fz, Mx, My, Mz, qx_, qy_, qz_, 0.0, 0.0, fz)
+                    xmin = min(xmin, xlo)
+                    xmax = max(xmax, xhi)
+                    zmin = min(zmin, zlo)
+                    zmax = max(zmax, zhi)
             (loaded, damaged, dn, qx, qy, qz, fx, fy, fz, ftx, fty, ftz, cfx, cfy, cfz, xlo, xhi, zlo, zhi,
              m_crush, pzk) = element_load(i, j, fr, vreg, dold, depth, cov, cov_load, s, sq, qx, qy, qzr, pz, su, sw,
                                           suu, sww, Gy, Gz, hyy, hyz, hzz, bw, cp, table, layered)
@@ -800,13 +878,14 @@ def _wrench_on_b(RBA, RABt, Fx, Fy, Fz, Mx, My, Mz, held, o):
 @jit
 def crushed_volume(gg, grid):
     """Volume of side material the bulb passed through [m³]: Σ over the columns of the recorded depth
-    (positive part) / cos(column, side normal) × the column's cross-section Δu·Δw."""
+    (positive part) × the crushed part of the section (``grid[i, j, GR_SECTION]``: 1 but where a table bow's
+    deck or lowest line crossed the cell) / cos(column, side normal) × the column's section Δu·Δw."""
     cosa = abs(gg[GG_N] * gg[GG_D0] + gg[GG_N + 1] * gg[GG_D0 + 1] + gg[GG_N + 2] * gg[GG_D0 + 2])
     acc = 0.0
     for i in range(grid.shape[0]):
         for j in range(grid.shape[1]):
-            if grid[i, j] > 0.0:
-                acc += grid[i, j]
+            if grid[i, j, GR_DEPTH] > 0.0:
+                acc += grid[i, j, GR_DEPTH] * grid[i, j, GR_SECTION]
     return acc * gg[GG_DU] * gg[GG_DW] / cosa
 
 

@@ -112,7 +112,9 @@ def face_point_table(bw, o, X0, Y0, Z0, da0, da1, da2):
     """Where the column q(s) = (x_ref + X0, Y0, Z0) + s·d meets the front (A frame, d = (da0, da1,
     da2)): Newton on g(s) = X0 + s·d_x + F(Y0 + s·d_y, Z0 + s·d_z).  Returns (found, s, G·d, q_y,
     q_z, F_y, F_z, F_yy, F_yz, F_zz, margin); not found without a root (the caller weighs the
-    cells at the domain's edges, :func:`edge_fraction`)."""
+    cells at the domain's edges, :func:`edge_fraction`) or with one beyond the table's width that
+    lies ahead of x_ref (no hull is ahead of the bow's foremost point: a root of the extrapolated
+    patches, met by columns far from the bow once the ships have turned)."""
     hy = bw[o + BT_HY]
     tol = 1e-10 * (hy + bw[o + BT_HZ])
     F, Fy, Fz, Fyy, Fyz, Fzz = table_eval(bw, o, Y0, Z0)
@@ -132,7 +134,9 @@ def face_point_table(bw, o, X0, Y0, Z0, da0, da1, da2):
     Y = Y0 + s * da1
     Z = Z0 + s * da2
     if abs(Y) > (bw[o + BT_NY] - 1.0) * bw[o + BT_HY]:       # wider than the table: the hull goes on,
-        return True, s, gd, Y, Z, Fy, Fz, Fyy, Fyz, Fzz, -1.0  # not described
+        if X0 + s * da0 > 0.0:       # not described -- unless the root lies ahead of the bow's foremost
+            return False, s, gd, Y, Z, Fy, Fz, Fyy, Fyz, Fzz, -1.0   # point: the extrapolated patches'
+        return True, s, gd, Y, Z, Fy, Fz, Fyy, Fyz, Fzz, -1.0        # own, no hull there
     return True, s, gd, Y, Z, Fy, Fz, Fyy, Fyz, Fzz, table_margin(bw, o, Y, Z)
 
 

@@ -382,6 +382,12 @@ GG_Z_DECK = _s.take()
 GG_PHI_C = _s.take()        # bending mode shape φ at the current contact point (set by each contact evaluation)
 N_GRID = _s.n
 
+# ---------------------------------------------------------------- crush history, per column (i, j)
+_s = _Slots()
+GR_DEPTH = _s.take()        # deepest depth the front reached [m]
+GR_SECTION = _s.take()      # part of the column's section crushed (< 1 where a table bow's lid crossed it)
+N_GRID_FIELDS = _s.n
+
 # ---------------------------------------------------------------- result row
 _s = _Slots()
 OUT_AVAILABLE = _s.take()

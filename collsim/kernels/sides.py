@@ -25,7 +25,7 @@ share q_w exactly), and the same for the stringers along z (``member_pressure``)
 import math
 
 from ._jit import jit
-from .layout import (CP_BREACH_INNER, CP_BREACH_OUTER, CP_DT, CP_LAYER_END, CP_LAYER_MEMBER, CP_LAYER_P,
+from .layout import (GR_DEPTH, GR_SECTION, CP_BREACH_INNER, CP_BREACH_OUTER, CP_DT, CP_LAYER_END, CP_LAYER_MEMBER, CP_LAYER_P,
                      CP_LAYER_PLATING, CP_LAYER_RESIDUAL, CP_LAYERS, CP_MEMBER_W, CP_SIGMA, CP_STR_Q, CP_STR_S,
                      CP_STR_Z, CP_WEB_Q, CP_WEB_S, CP_WEB_X, CS_LAYER_H1, CS_LAYER_H2, CS_LAYER_V, CS_LAYER_V0,
                      CS_RUPT_N, CS_RUPTURED, GG_D0, GG_DU, GG_DW, GG_E1, GG_E2, GG_N, GG_NU, GG_NW, GG_O, GG_PLANE,
@@ -84,6 +84,22 @@ def mean_pressure(cp, cs, n, d, eps):
 
 
 @jit(inline="always")
+def cumulative_pressure(cp, cs, n, d):
+    """P(d) = ∫_0^d p [Pa·m = N/m]: the work per unit section of crushing a column from the side
+    plane to the depth d (Σ_k p_k × the overlap of 0 … d with layer k; the pressures now, as
+    :func:`layer_p`)."""
+    acc = 0.0
+    start = 0.0
+    for k in range(n):
+        if d <= start:
+            break
+        end = cp[CP_LAYER_END + k]
+        acc += layer_p(cp, cs, k) * (min(d, end) - start)
+        start = end
+    return acc
+
+
+@jit(inline="always")
 def _tent_sum(x, x0, s, h):
     """Σ over the members at x0 + j·s of the unit tent max(0, 1 − |x − x_j|/(2h)) / (2h) [1/m]."""
     j = math.floor((x - x0) / s + 0.5)
@@ -129,20 +145,22 @@ def depth_share(d, eps, w):
 @jit
 def layer_volumes(gg, grid, cp, dst, o):
     """Volume crushed in each layer so far [m³] into dst[o + k]: Σ over the columns of the part of the
-    recorded depth within the layer × 1/cos(column, side normal) × the column's section Δu·Δw."""
+    recorded depth within the layer × the crushed part of the column's section (``grid[i, j, GR_SECTION]``)
+    × 1/cos(column, side normal) × the column's section Δu·Δw."""
     n = int(cp[CP_LAYERS])
     cosa = abs(gg[GG_N] * gg[GG_D0] + gg[GG_N + 1] * gg[GG_D0 + 1] + gg[GG_N + 2] * gg[GG_D0 + 2])
     for k in range(n):
         dst[o + k] = 0.0
     for i in range(grid.shape[0]):
         for j in range(grid.shape[1]):
-            d = grid[i, j]
+            d = grid[i, j, GR_DEPTH]
+            f = grid[i, j, GR_SECTION]
             start = 0.0
             for k in range(n):
                 if d <= start:
                     break
                 end = cp[CP_LAYER_END + k]
-                dst[o + k] += min(d, end) - start
+                dst[o + k] += f * (min(d, end) - start)
                 start = end
     scale = gg[GG_DU] * gg[GG_DW] / cosa
     for k in range(n):
@@ -270,7 +288,8 @@ def member_cut_areas(gg, grid, cp, sb):
     """The work of a double hull's webs and stringers [J]: Σ over the columns of ∫ member_pressure
     along the column's crushed part within the depths 0 … w (the column's face point moves along it:
     Simpson's rule on its x and z) × the column's section / cos — the same tents the integrator
-    used, so that the sum is q × the crushed area of each member's cut."""
+    used, so that the sum is q × the crushed area of each member's cut (× the crushed part of the
+    column's section, ``grid[i, j, GR_SECTION]``)."""
     du, dw = gg[GG_DU], gg[GG_DW]
     nx, ny, nz = gg[GG_N], gg[GG_N + 1], gg[GG_N + 2]
     cosa = abs(nx * gg[GG_D0] + ny * gg[GG_D0 + 1] + nz * gg[GG_D0 + 2])
@@ -281,9 +300,10 @@ def member_cut_areas(gg, grid, cp, sb):
     stringer = 0.0
     for i in range(int(gg[GG_NU])):
         for j in range(int(gg[GG_NW])):
-            top = min(grid[i, j], w)
+            top = min(grid[i, j, GR_DEPTH], w)
             if top <= 0.0:
                 continue
+            f = grid[i, j, GR_SECTION]
             uc = gg[GG_U0] + (i + 0.5) * du
             wc = gg[GG_W0] + (j + 0.5) * dw
             d_c = depth_o + uc * (nx * gg[GG_E1] + ny * gg[GG_E1 + 1] + nz * gg[GG_E1 + 2]) + wc * (
@@ -293,7 +313,7 @@ def member_cut_areas(gg, grid, cp, sb):
                 s = (dd - d_c) / (nx * gg[GG_D0] + ny * gg[GG_D0 + 1] + nz * gg[GG_D0 + 2])
                 x = gg[GG_O] + uc * gg[GG_E1] + wc * gg[GG_E2] + s * gg[GG_D0] + sb[SH_LCG]
                 z = gg[GG_O + 2] + uc * gg[GG_E1 + 2] + wc * gg[GG_E2 + 2] + s * gg[GG_D0 + 2] + sb[SH_KG]
-                wq = (1.0 if q in (0, 16) else (4.0 if q % 2 == 1 else 2.0)) * top / 48.0
+                wq = (1.0 if q in (0, 16) else (4.0 if q % 2 == 1 else 2.0)) * f * top / 48.0
                 web += wq * cp[CP_WEB_Q] * _tent_sum(x, cp[CP_WEB_X], cp[CP_WEB_S], hx)
                 stringer += wq * cp[CP_STR_Q] * _tent_sum(z, cp[CP_STR_Z], cp[CP_STR_S], hz)
     scale = du * dw / cosa
