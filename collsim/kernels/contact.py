@@ -680,10 +680,9 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, cp, tabl
             if cov <= 0.0:
                 continue
             if table and edge < 1.0 and edge > fold:      # a lid (deck, lowest line) into the section
-                lid, dn, qx_, qy_, qz_, fz, xlo, xhi, zlo, zhi = lid_load(i, j, fr, depth, sw, dz_lo, dz_hi, s, qx,
+                lid, _, qx_, qy_, qz_, fz, xlo, xhi, zlo, zhi = lid_load(i, j, fr, depth, sw, dz_lo, dz_hi, s, qx,
                                                                          qy, qzr, pz, bw, cp, layered)
-                if lid:
-                    nsum += dn
+                if lid:                           # not in nsum: the friction's and the end's normal force
                     cFx, cFy, cFz, cMx, cMy, cMz = _accumulate(cFx, cFy, cFz, cMx, cMy, cMz, qx_, qy_, qz_, 0.0,
                                                                0.0, fz)
                     Fx, Fy, Fz, Mx, My, Mz = _accumulate(Fx, Fy, Fz, Mx, My, Mz, qx_, qy_, qz_, 0.0, 0.0, fz)
