@@ -544,7 +544,7 @@ NO_LID = (False, 0.0, 0.0, 0.0, 0.0, 0.0, math.inf, -math.inf, math.inf, -math.i
 
 @jit(inline="always")
 def lid_load(i, j, fr, depth, sw, dz_lo, dz_hi, s, qx, qy, qzr, pz, bw, cp, layered):
-    """A table bow's deck or lowest line as a face (docs/model.md §4.1 "The deck and the lowest line"):
+    """A table bow's deck or lowest line as a face (docs/model.md §4 "Bow shapes", "The deck and the lowest line are faces"):
     the bow's horizontal lid crosses the cell of column (i, j), whose face point lies at ``depth``, and
     has moved into a part of the column's section not crushed before (the caller's test: the part of
     the cell within the bow's heights, ``edge``, exceeds the recorded one, ``grid[i, j, GR_SECTION]``).  While
