@@ -308,7 +308,8 @@ class Packed:
 
 def pack_batch(scenarios, labels=None) -> Packed:
     """Pack many scenarios; each distinct ship is precomputed once.  A case that fails a check only
-    packing finds (``labels``: a DataFrame of the cases' swept values, read for the message only) does
+    packing finds (``labels``: a DataFrame of the cases' swept values indexed by case id, read for the
+    message only) does
     not stop the others from being checked: all failures are raised together, grouped by rule."""
     rows: list[np.ndarray] = []
     oscs: list[np.ndarray] = []
@@ -362,8 +363,8 @@ def pack_batch(scenarios, labels=None) -> Packed:
         except ScenarioError as exc:
             if len(scenarios) == 1:
                 raise
-            label = labels.iloc[n].to_dict() if labels is not None else {}
-            failures.setdefault((exc.key, exc.rule, exc.allowed), []).append((n, label))
+            case, label = (labels.index[n], labels.iloc[n].to_dict()) if labels is not None else (n, {})
+            failures.setdefault((exc.key, exc.rule, exc.allowed), []).append((case, label))
             continue
         ia.append(a)
         ib.append(b)

@@ -555,9 +555,10 @@ def _kernel_threads(threads: int | None):
 
 
 def _pack(pl: Plan):
-    """Pack a plan's cases; a failure names each case by its swept values."""
+    """Pack a plan's cases; a failure names each case by its id and swept values (a streamed chunk's
+    cases by their ids in the whole sweep)."""
     swept = [c for c in pl.cases.columns if c not in ("case_id", "scenario_hash")]
-    return pack_batch(pl.scenarios, labels=pl.cases[swept])
+    return pack_batch(pl.scenarios, labels=pl.cases.set_index("case_id")[swept])
 
 
 def _run_local(out_dir, pl, sweep, m, pending, packed, threads, bar):

@@ -1,6 +1,5 @@
 """Whole-collision oracles: the symmetric closed form, energy balance and time-step convergence of
 every shipped scenario, friction stick/slip, status codes."""
-import copy
 import math
 
 import numpy as np
@@ -8,8 +7,6 @@ import pytest
 
 import collsim
 from collsim.kernels import layout as L
-from collsim.model import scenario_from_dict
-from collsim.model.scenario import read_toml
 from helpers import SCENARIO_FILES, SCENARIOS, scenario
 
 SHIPPED = SCENARIO_FILES
@@ -264,15 +261,9 @@ def test_a_bulb_and_stem_bow_buried_to_its_deck_crushes_what_it_records(over):
     the columns it entered counted their whole section (−15 % for the blunt stem, −6 % oblique, −4 % soft,
     −9.5 % two layers, non-convergent) while the deck did no work; with the section fraction recorded and
     the deck a face (docs/model.md §4.1) the two agree to the contact's resolution (≤ 0.3 %)."""
-    d = copy.deepcopy(read_toml(SCENARIOS / "full_scale_layered_double_side.toml"))
-    for dotted, v in over.items():
-        node = d
-        *head, last = dotted.split(".")
-        for k in head:
-            node = node[k]
-        node[last] = v
-    d["struck"]["side"].update({"friction_coefficient": 0.0, "springback": 0.02})
-    res = collsim.simulate(scenario_from_dict(d), timeseries=False)
+    scn = collsim.load_scenario(SCENARIOS / "full_scale_layered_double_side.toml").replace(
+        **over, **{"struck.side.friction_coefficient": 0.0, "struck.side.springback": 0.02})
+    res = collsim.simulate(scn, timeseries=False)
     e = res.energy.iloc[0]
     members = sum(e[f"member_energy_{m}"] for m in L.MEMBER_TYPES)
     print(f"\n{over}: work {e.crushing_work:.6g} J, Σ p·V {members:.6g} J ({100 * (e.crushing_work / members - 1):+.3f} %), "

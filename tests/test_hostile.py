@@ -94,6 +94,10 @@ def test_failures_only_packing_finds_are_grouped_not_one_at_a_time():
     msg = str(err.value)
     assert "2 of 4 cases fail validation: 2 × struck.kg: the ship is unstable" in msg
     assert "case 1: collision.angle = 60" in msg and "case 3: collision.angle = 80" in msg
+    chunk = pd.DataFrame({"collision.angle": [s.collision.angle for s in scns]}, index=[4000, 4001, 4002, 4003])
+    with pytest.raises(ScenarioError) as err:          # a streamed chunk's cases: their ids in the sweep
+        pack_batch(scns, labels=chunk)
+    assert "case 4001: collision.angle = 60" in str(err.value) and "case 4003: collision.angle = 80" in str(err.value)
 
 
 @pytest.mark.slow

@@ -539,7 +539,7 @@ def element_load(i, j, fr, vreg, dold, depth, cov, cov_load, s, sq, qx, qy, qzr,
 
 
 #: what lid_load returns when no lid crushes
-NO_LID = (False, 0.0, 0.0, 0.0, 0.0, 0.0, math.inf, -math.inf, math.inf, -math.inf)
+NO_LID = (False, 0.0, 0.0, 0.0, 0.0, math.inf, -math.inf, math.inf, -math.inf)
 
 
 @jit(inline="always")
@@ -556,7 +556,7 @@ def lid_load(i, j, fr, depth, sw, dz_lo, dz_hi, s, qx, qy, qzr, pz, bw, cp, laye
     webs and stringers at the face point included), Δz the cell's height in A's frame — so that its
     work over a rise Δz·Δe is P × the section Δe·Δu·Δw/cos α it crushes, the volume the crush
     history records.  Applied at the middle of the column's crushed length; no friction (a choice,
-    docs/model.md).  Returns (crushing, N, the point (3), the force along z_A, the extents x_lo,
+    docs/model.md).  Returns (crushing, the point (3), the force along z_A, the extents x_lo,
     x_hi, z_lo, z_hi (B frame) of the section it crushes)."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
@@ -591,7 +591,7 @@ def lid_load(i, j, fr, depth, sw, dz_lo, dz_hi, s, qx, qy, qzr, pz, bw, cp, laye
     px = gox + uc * ge1x + wc * ge2x + (s - half) * gd0x + lcg_b
     hx = 0.5 * (abs(ge1x) * du + abs(ge2x) * dw) + abs(gd0x) * half
     zl = pz + kg_b + z_lid
-    return (True, N, qx - half * da0, qy - half * da1, qz - half * da2, -n * N, px - hx, px + hx,
+    return (True, qx - half * da0, qy - half * da1, qz - half * da2, -n * N, px - hx, px + hx,
             min(zl, pz + kg_b), max(zl, pz + kg_b))
 
 
@@ -680,7 +680,7 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, cp, tabl
             if cov <= 0.0:
                 continue
             if table and edge < 1.0 and edge > fold:      # a lid (deck, lowest line) into the section
-                lid, _, qx_, qy_, qz_, fz, xlo, xhi, zlo, zhi = lid_load(i, j, fr, depth, sw, dz_lo, dz_hi, s, qx,
+                lid, qx_, qy_, qz_, fz, xlo, xhi, zlo, zhi = lid_load(i, j, fr, depth, sw, dz_lo, dz_hi, s, qx,
                                                                          qy, qzr, pz, bw, cp, layered)
                 if lid:                           # not in nsum: the friction's and the end's normal force
                     cFx, cFy, cFz, cMx, cMy, cMz = _accumulate(cFx, cFy, cFz, cMx, cMy, cMz, qx_, qy_, qz_, 0.0,
