@@ -71,7 +71,8 @@ def girder_mass_per_length(ship, scenario) -> float:
         from .hydro.strip import hull_hydro
 
         env = scenario.environment
-        return (ship.mass + hull_hydro(ship, env.water_density, env.gravity).A_inf[1, 1]) / ship.length
+        hh = hull_hydro(ship, env.water_density, env.gravity, method=scenario.solver.hull_coefficients)
+        return (ship.mass + hh.A_inf[1, 1]) / ship.length
     return ship.mass * (1.0 + (ship.added_mass[1] if rad != "none" else 0.0)) / ship.length
 
 

@@ -163,7 +163,7 @@ def hydro(scenario, plot_dir) -> None:
     scn = _load(scenario, announce=True)
     env = scn.environment
     for ship in (scn.striking, scn.struck):
-        hh = hull_hydro(ship, env.water_density, env.gravity)
+        hh = hull_hydro(ship, env.water_density, env.gravity, method=scn.solver.hull_coefficients)
         click.echo(_hydro_table(ship, hh, scn))
         if plot_dir:
             from .plots import write_hydro_plots

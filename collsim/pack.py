@@ -43,7 +43,8 @@ def ship_key(ship: Ship, scenario: Scenario) -> str:
     blob = json.dumps({"ship": to_mapping(ship), "env": to_mapping(scenario.environment),
                        "radiation": sol.radiation, "sloshing": sol.sloshing, "hull_bending": sol.hull_bending,
                        # the memory tables are sampled at the time step, up to the duration
-                       "memory_grid": ([scenario.time_step, scenario.max_duration, sol.memory_method]
+                       "memory_grid": ([scenario.time_step, scenario.max_duration, sol.memory_method,
+                                        sol.hull_coefficients]
                                        if sol.radiation == "memory" else None)},
                       sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()
@@ -104,7 +105,7 @@ def pack_ship(ship: Ship, scenario: Scenario, osc: np.ndarray | None = None) -> 
     row = np.zeros(L.N_SHIP)
     hh = None
     if scenario.solver.radiation == "memory":
-        hh = hull_hydro(ship, env.water_density, env.gravity)
+        hh = hull_hydro(ship, env.water_density, env.gravity, method=scenario.solver.hull_coefficients)
     row[L.SH_L] = ship.length
     row[L.SH_B] = ship.breadth
     row[L.SH_D] = ship.depth

@@ -511,8 +511,8 @@ def _count_hulls(pl: Plan) -> int:
 
     seen: dict[tuple, str] = {}
     for s in pl.scenarios:
-        if s.solver.radiation != "memory":
-            continue
+        if s.solver.radiation != "memory" or s.solver.hull_coefficients == "interpolated":
+            continue                                  # interpolated hulls cost milliseconds
         for ship in (s.striking, s.struck):
             ident = (id(ship), s.environment.water_density)
             if ident not in seen:                     # cases share their unchanged ships

@@ -79,6 +79,27 @@ def test_retardation_transform_reproduces_the_analytic_pair():
     np.testing.assert_allclose(k, k_exact(np.array([1.0, 2.0])), rtol=1e-4)
 
 
+@pytest.mark.parametrize("p", [1.05, 1.5, 3.0, 4.0, 7.9])
+def test_the_power_law_tail_of_the_transform_is_the_integral_it_stands_for(p):
+    """∫_{ωN}^∞ B_N (ω_N/ω)^p cos ωt dω against scipy's oscillatory quadrature (QAWF), on both
+    sides of ω_N·t = 30 where the numerical quadrature hands over to the asymptotic series: within
+    0.3 % of the value at t = 0 near the start (the quadrature's own resolution), within 1e-6 of it
+    beyond (the series; at worst, p = 7.9 just past the hand-over, 6e-7)."""
+    from scipy.integrate import quad
+
+    from collsim.hydro.retardation import _tail_integral
+
+    wn, bn = 1.3, 2.0
+    t = np.array([0.0, 5.0, 20.0, 23.0, 23.2, 40.0, 80.0, 300.0])       # ω_N·t up to 390; 30 at t = 23.08
+    got = _tail_integral(wn, bn, p, t)
+    ref = np.array([bn * wn / (p - 1) if tt == 0 else
+                    bn * quad(lambda w: (wn / w) ** p, wn, np.inf, weight="cos", wvar=tt, limlst=200)[0] for tt in t])
+    scale = ref[0]
+    near = wn * t <= 30.0
+    assert np.all(np.abs(got - ref)[near] < 3e-3 * scale)
+    assert np.all(np.abs(got - ref)[~near] < 1e-6 * scale)
+
+
 def test_ogilvie_relation_is_consistent_for_the_analytic_pair():
     w = np.linspace(0.0, 40.0, 2001)
     t = np.linspace(0.0, 40.0, 4001)

@@ -62,20 +62,82 @@ def test_damping_from_the_pressure_equals_the_radiated_wave_energy(mode):
         assert r["b" + mode * 2] > 0
 
 
-def test_section_coefficients_satisfy_the_ogilvie_relation_below_the_irregular_frequency():
+def test_section_coefficients_satisfy_the_ogilvie_relation_through_the_irregular_frequencies():
+    """A(ω) and B(ω) of one section are a Kramers–Kronig pair: A(ω) = A∞ + ∫K(t) sin ωt dt / ω.
+    The table runs to 4 × the plain method's first irregular frequency — with the lid there is
+    nothing to skip, and sway and roll, whose damping has not decayed by 0.9 × that frequency,
+    close to 1 % (heave 3 %: its A grows like ln ω towards ω = 0, which the table starts above).
+    Without the lid the same table misses roll by more than 5 %."""
     sec = lewis_section(2.5, 1.0, 0.95)
     pan = panels_from_contour(sec.contour(61))
     w_irr = first_irregular_frequency(2.5, 1.0)
-    om = np.linspace(0.05, 0.9 * w_irr, 60)
-    res = [solve_section(pan, w, rho=1.0) for w in om]
+    om = np.linspace(0.05, 4.0 * w_irr, 266)
     inf = solve_section(pan, None, rho=1.0)
     t = np.linspace(0, 60, 3001)
-    # stated tolerances of this first table: heave 3 %; sway 8 %, because its damping has not yet
-    # decayed at 0.9 × the irregular frequency and the power-law tail beyond is only an estimate
-    # (removing the irregular frequencies, to extend the table, is left to do)
-    for key, tol in (("22", 0.08), ("33", 0.03)):
-        a = np.array([r["a" + key] for r in res])
-        b = np.array([r["b" + key] for r in res])
-        err = ogilvie_error(om, a, b, inf["a" + key], t)
-        print(f"Ogilvie error, mode {key}: {err:.3%}")
-        assert err < tol
+    errors = {}
+    for lid in (True, False):
+        res = [solve_section(pan, w, rho=1.0, lid=lid) for w in om]
+        for key in ("22", "33", "44"):
+            a = np.array([r["a" + key] for r in res])
+            b = np.array([r["b" + key] for r in res])
+            errors[lid, key] = ogilvie_error(om, a, b, inf["a" + key], t)
+    print({k: f"{v:.3%}" for k, v in errors.items()})
+    for key, tol in (("22", 0.01), ("33", 0.03), ("44", 0.01)):
+        assert errors[True, key] < tol, key
+    assert errors[False, "44"] > 0.05
+
+
+@pytest.mark.parametrize("n, modes", [(1, ("33",)), (2, ("22", "44", "24"))])
+def test_the_lid_removes_a_rectangles_irregular_frequencies(n, modes):
+    """A rectangle B × T has its irregular frequencies where ν = k coth(kT), k = nπ/B (the interior
+    Dirichlet problem's eigenvalues; n odd symmetric — heave —, n even antisymmetric — sway and
+    roll).  Exactly there the plain source method is wrong: its coefficients jump off the smooth
+    curve through their neighbours (0.9, 0.95, 1.05, 1.1 × the frequency) by a fifth of the mode's
+    peak or more.  With the lid they lie on it to 1 %, and the pressure damping matches the energy
+    the sources radiate to 1 % of the peak (the plain method's do not even agree with each other in
+    heave; in sway both are wrong alike)."""
+    pan = rectangle(2.0, 1.0, n=80)
+    k = n * math.pi / 2.0
+    w = math.sqrt(9.81 * k / math.tanh(k))
+    around = np.array([0.9, 0.95, 1.05, 1.1])
+    jumps = {}
+    for lid in (True, False):
+        at = solve_section(pan, w, rho=1.0, lid=lid)
+        near = [solve_section(pan, f * w, rho=1.0, lid=lid) for f in around]
+        for m in modes:
+            for c in ("a", "b"):
+                vals = np.array([r[c + m] for r in near])
+                smooth = np.polyval(np.polyfit(around, vals, 3), 1.0)
+                jumps[lid, c + m] = abs(at[c + m] - smooth) / np.max(np.abs(vals))
+            if lid and m != "24":
+                assert abs(at["b" + m] - at["far" + m]) < 0.01 * max(abs(r["b" + m]) for r in near), m
+    print({k: round(v, 4) for k, v in jumps.items()})
+    assert max(v for (lid, _), v in jumps.items() if lid) < 0.01
+    assert max(v for (lid, _), v in jumps.items() if not lid) > 0.2
+
+
+@pytest.mark.parametrize("section", ["rectangle", "lewis"])
+def test_away_from_irregular_frequencies_the_lid_changes_nothing(section):
+    """The lid changes the interior problem, not the exterior one: below the first irregular
+    frequency the two systems give the same coefficients to the panels' resolution (of each
+    mode's largest value: 1.2 % at 40 panels), and both converge to the same limit (the difference
+    falls like the panels' length, to a third or less from 40 to 160 panels)."""
+    def panels(n):
+        if section == "rectangle":
+            return rectangle(2.0, 1.0, n=n)
+        return panels_from_contour(lewis_section(2.0, 1.0, 0.9).contour(n + 1))
+
+    w_irr = first_irregular_frequency(2.0, 1.0)
+    freqs = np.array([0.2, 0.4, 0.6]) * w_irr
+    gaps = []
+    for n in (40, 160):
+        pan = panels(n)
+        worst = 0.0
+        for key in ("a22", "a33", "a44", "b22", "b33", "b44"):
+            with_lid = np.array([solve_section(pan, w, rho=1.0)[key] for w in freqs])
+            plain = np.array([solve_section(pan, w, rho=1.0, lid=False)[key] for w in freqs])
+            worst = max(worst, float(np.max(np.abs(with_lid - plain)) / np.max(np.abs(plain))))
+        gaps.append(worst)
+    print(f"{section}: lid vs plain, worst coefficient and frequency, 40 / 160 panels: "
+          f"{gaps[0]:.3%} / {gaps[1]:.3%}")
+    assert gaps[0] < 0.012 and gaps[1] < 0.35 * gaps[0]

@@ -42,30 +42,21 @@ def _shipped_hulls():
         for ship in (scn.striking, scn.struck):
             seen.setdefault(hull_key(ship, scn), (f"{path.stem}:{ship.key}", ship, scn.environment.water_density,
                                                   scn.environment.gravity))
-    out = []
-    for label, ship, rho, g in seen.values():
-        marks = ()
-        if ship.breadth / ship.draught < 3.0:
-            # a known limit of the strip-theory tables, kept visible: ship-like hulls with B/T ≈ 2.5–2.7
-            # (the full-scale cargo ship and product tanker) are Ogilvie-consistent in heave and pitch
-            # (4.6 %) but not in sway (9–12 %), roll (34–46 %) and yaw (26–36 %); strict, so that a
-            # fix shows here
-            marks = (pytest.mark.xfail(strict=True, reason="strip-theory tables of deep hulls (B/T < 3): "
-                                                           "Ogilvie in roll and yaw beyond 10 %"),)
-        out.append(pytest.param(label, ship, rho, g, marks=marks))
-    return out
+    return [pytest.param(label, ship, rho, g) for label, ship, rho, g in seen.values()]
 
 
 @pytest.mark.parametrize("label, ship, rho, g", _shipped_hulls(), ids=lambda v: v if isinstance(v, str) else "")
 def test_every_shipped_hull_is_ogilvie_consistent_in_every_mode(label, ship, rho, g):
-    """The stated tolerance of the strip-theory tables: 10 % of each mode's frequency dependence
-    (the table runs to 4 × the first irregular frequency, with the spoilt frequencies detected and
-    interpolated over; the tail beyond is a power law)."""
+    """The stated tolerance of the strip-theory tables: 6 % of each mode's frequency dependence
+    (the table runs to 4 × the plain method's first irregular frequency, which the lid removes; the
+    tail beyond is a power law).  The deep hulls (B/T ≈ 2.5–2.7: the full-scale cargo ship and
+    product tanker) missed it in sway, roll and yaw by 9–46 % while spoilt frequencies were
+    detected and interpolated over instead."""
     h = hull_hydro(ship, rho, g)
     err = h.ogilvie_errors()
     print(f"{label} Ogilvie errors:", {k: round(v, 4) for k, v in err.items()})
     for pair in ("22", "33", "44", "55", "66", "24"):
-        assert err[pair] < 0.10, pair
+        assert err[pair] < 0.06, pair
     for i in (1, 2, 3):            # damping is non-negative, to within the method's noise (0.1 % of the peak)
         assert np.all(h.B[:, i, i] >= -1e-3 * h.B[:, i, i].max())
     # the peak sway added mass is several times A∞, as the 3-D peer finds for a box (0.90 vs 0.20)

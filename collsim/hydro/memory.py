@@ -50,14 +50,16 @@ def _fit_shape(ship, scenario) -> dict[tuple[int, int], StateSpace]:
     cached on disk beside the shape's coefficients (the transform and the fit take seconds; reading
     them, milliseconds)."""
     rho = scenario.environment.water_density
-    path = _cache_dir() / f"{shape_id(ship, rho)}-fits{MEMORY_ORDER}-v{FITS_VERSION}.npz"
+    method = scenario.solver.hull_coefficients
+    tag = "" if method == "solved" else f"-{method}"
+    path = _cache_dir() / f"{shape_id(ship, rho)}{tag}-fits{MEMORY_ORDER}-v{FITS_VERSION}.npz"
     if path.exists():
         try:
             return _read_fits(path)
         except (OSError, ValueError, KeyError):
             pass                                      # a damaged cache file: fit again
     nd, dxl, zgl, live = hull_shape(ship, rho)
-    hh = canonical_hydro(nd, dxl, zgl, live, who=ship.key)
+    hh = canonical_hydro(nd, dxl, zgl, live, who=ship.key, method=method)
     t = hh.time_grid()
     k = hh.retardation(t)
     fits = {(i, j): fit_retardation(t, k[:, i, j], order=MEMORY_ORDER) for i, j in MEM_PAIRS if np.any(k[:, i, j])}
@@ -73,7 +75,7 @@ def _fit_shape(ship, scenario) -> dict[tuple[int, int], StateSpace]:
 
 
 #: the version of the cached fits' layout (part of the file name)
-FITS_VERSION = 1
+FITS_VERSION = 2
 
 
 def _read_fits(path) -> dict[tuple[int, int], StateSpace]:
@@ -90,7 +92,8 @@ def retardation_fits(ship, scenario) -> dict[tuple[int, int], StateSpace]:
     C s_ij·C°, its B unchanged (λ = L/L°; p_ij of :func:`collsim.hydro.strip.scale_powers`)."""
     env = scenario.environment
     nd, dxl, zgl, live = hull_shape(ship, env.water_density)
-    key = json.dumps(["fits", np.round(nd, 12).tolist(), live.tolist(), round(dxl, 12), round(zgl, 12)])
+    key = json.dumps(["fits", np.round(nd, 12).tolist(), live.tolist(), round(dxl, 12), round(zgl, 12),
+                      scenario.solver.hull_coefficients])
     canon = _memoised(key, lambda: _fit_shape(ship, scenario))
     lam, r, gam = ship.length / REF_LENGTH, env.water_density / REF_RHO, env.gravity / REF_G
     w_s = math.sqrt(gam / lam)
@@ -105,12 +108,13 @@ def retardation_tables(ship, scenario) -> np.ndarray:
     memoised per hull and time grid."""
     def build():
         env = scenario.environment
-        hh = hull_hydro(ship, env.water_density, env.gravity)
+        hh = hull_hydro(ship, env.water_density, env.gravity, method=scenario.solver.hull_coefficients)
         dt = scenario.time_step
         t_end = min(hh.time_grid()[-1], scenario.max_duration + dt)
         t = np.arange(0.0, t_end + 0.5 * dt, dt)
         k = hh.retardation(t)
         return np.array([k[:, i, j] for i, j in MEM_PAIRS])
 
-    key = json.dumps(["tables", hull_key(ship, scenario), [scenario.time_step, scenario.max_duration]])
+    key = json.dumps(["tables", hull_key(ship, scenario), [scenario.time_step, scenario.max_duration],
+                      scenario.solver.hull_coefficients])
     return _memoised(key, build)

@@ -7,7 +7,7 @@
 by the trapezoidal rule on its own points (refined by linear interpolation), and the high-frequency
 tail beyond the last point as B(ω) = B_N·(ω_N/ω)^p with the exponent p from the last points' log-log
 slope, clamped to [1.05, 8] (p = 2 in closed form with the sine and cosine integrals, otherwise
-numerically to 50·ω_N and by the leading asymptotic term beyond).  ``ogilvie_added_mass`` maps K back to A(ω); their difference from an
+numerically for ω_N·t up to 30 or more and by the asymptotic series of integration by parts beyond).  ``ogilvie_added_mass`` maps K back to A(ω); their difference from an
 independently computed A(ω) is the consistency check reported for every hull.
 """
 from __future__ import annotations
@@ -27,20 +27,46 @@ def tail_exponent(omega: np.ndarray, b: np.ndarray, points: int = 4) -> float:
 
 
 def _tail_integral(wn: float, bn: float, p: float, t: np.ndarray) -> np.ndarray:
-    """∫_{ωN}^∞ B_N (ω_N/ω)^p cos(ωt) dω for each t."""
+    """∫_{ωN}^∞ B_N (ω_N/ω)^p cos(ωt) dω for each t: p = 2 in closed form; otherwise numerically
+    (to 50·ω_N, the leading term of integration by parts beyond) where x = ω_N·t ≤ 30, and beyond by
+    the asymptotic series of repeated integration by parts, summed while its terms
+    p(p+1)…(p+k−1)/x^k still fall (k < 30 − p: at worst, p = 8 and x = 30, to 1e-5 of the leading
+    term; the quadrature, at ω_N·t = 300, had fewer than one point a period of cos ωt and cost 2 s of
+    every hull's 2.4 s of transforms)."""
     t = np.asarray(t, dtype=float)
     c = bn * wn ** p
     if abs(p - 2.0) < 1e-9:
         si, ci = sici(wn * t)
         # ∫_a^∞ cos(tω)/ω² dω = cos(at)/a − t(π/2 − Si(at))
         return c * (np.cos(wn * t) / wn - t * (0.5 * math.pi - si))
-    w = np.geomspace(wn, 50.0 * wn, 4001)
-    f = (w[None, :] ** -p) * np.cos(w[None, :] * t[:, None])
-    num = np.trapezoid(f, w, axis=1)
-    wm = w[-1]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        rest = np.where(t > 0, -np.sin(wm * t) / (t * wm ** p), wm ** (1 - p) / (p - 1))
-    return c * (num + rest)
+    x = wn * t
+    x0 = 30.0
+    out = np.empty_like(t)
+    near = x <= x0
+    if np.any(near):
+        tn = t[near]
+        w = np.geomspace(wn, 50.0 * wn, 4001)
+        f = (w[None, :] ** -p) * np.cos(w[None, :] * tn[:, None])
+        num = np.trapezoid(f, w, axis=1)
+        wm = w[-1]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rest = np.where(tn > 0, -np.sin(wm * tn) / (tn * wm ** p), wm ** (1 - p) / (p - 1))
+        out[near] = c * (num + rest)
+    far = ~near
+    if np.any(far):
+        xf = x[far]
+        s_, c_ = np.sin(xf), np.cos(xf)
+        # −s + p c/x + p(p+1) s/x² − p(p+1)(p+2) c/x³ − …: the trigonometric factor cycles with period 4
+        cycle = (-s_, c_, s_, -c_)
+        total = np.zeros_like(xf)
+        m = np.ones_like(xf)
+        for k in range(max(1, int(x0 - p))):
+            total += m * cycle[k % 4]
+            m = m * (p + k) / xf
+            if np.max(m) < 1e-17:
+                break
+        out[far] = c * wn ** -p * total / t[far]
+    return out
 
 
 def retardation(omega, b, t, refine: int = 8, tail: bool = True) -> np.ndarray:

@@ -19,11 +19,16 @@ integrated in closed form, the smooth remainder −2Re[e^{νZ}E1(νZ) + ln(νZ)]
 layer's normal derivative being π σ.  Forces on the section per unit length for unit velocity
 amplitude: −(iω a + b) = ρ iω ∫ φ n ds, roll about the point O on the centreline at the waterline.
 
-Irregular frequencies (eigenvalues of the interior problem) make the plain source method wrong in
-narrow bands around them.  Each solution therefore also reports the damping from the energy its
-source distribution radiates; where that disagrees with the pressure integral the frequency is
-dropped from the table (``collsim.hydro.strip``), which lets the table run well past the first
-irregular frequency.
+Irregular frequencies.  The plain source method fails in bands around the eigenfrequencies of the
+interior problem (Laplace inside the section, φ = 0 on its contour, the free-surface condition on
+its waterplane), where a source distribution exists that radiates nothing.  The extended system
+removes them: sources on the interior waterplane too (the lid, panels as long as the body's), and
+there the condition ∂φ/∂y = 0 — the interior problem becomes a mixed Dirichlet–Neumann one, which
+has no eigenvalues, while the exterior problem, and so the answer, is unchanged (the free-surface
+Green function of a source on y = 0 satisfies the free-surface condition everywhere else on it).
+This is the extended boundary-condition method of Ohmatsu (1975) in the form with a Neumann lid
+condition.  Each solution also reports the damping from the energy its source distribution
+radiates, an independent check of the pressure integral (the tests hold the two together).
 """
 from __future__ import annotations
 
@@ -84,22 +89,40 @@ def _log_panel(px, py, ax, ay, bx, by):
 def _influence(pan: Panels, nu: float | None, parity: int):
     """Matrices Φ (potential at collocation points per unit σ) and D (normal derivative), including
     the mirror panels with sign ``parity`` (+1 symmetric, −1 antisymmetric).  ``nu`` None: ν = ∞."""
-    px, py = pan.mid[:, 0][:, None], pan.mid[:, 1][:, None]
-    nx, ny = pan.normal[:, 0][:, None], pan.normal[:, 1][:, None]
-    phi = np.zeros((len(pan.length), len(pan.length)), dtype=complex)
-    dn = np.zeros_like(phi)
-    for sgn, mirror in ((1.0, False), (float(parity), True)):
-        ax, ay, bx, by = pan.a[:, 0], pan.a[:, 1], pan.b[:, 0], pan.b[:, 1]
+    return _with_parity(_source_field(pan.mid, pan.normal, pan.a, pan.b, nu, own=True), parity)
+
+
+def _with_parity(parts, parity: int):
+    """(Φ, D) of a source set with its mirror image of sign ``parity`` from :func:`_source_field`'s parts."""
+    phi, dn, phi_m, dn_m = parts
+    return phi + parity * phi_m, dn + parity * dn_m
+
+
+def _source_field(fp, fn, sa, sb, nu: float | None, own: bool = False, surface: bool = False):
+    """Potential and normal derivative (each (M, N)) at field points ``fp`` (M, 2) with normals ``fn``
+    of unit source strength on the panels ``sa`` → ``sb`` (N, 2), and the same of their mirror
+    images in the centreline: (Φ, D, Φ_mirror, D_mirror) — a symmetric mode adds the mirror's, an
+    antisymmetric one subtracts it, so one evaluation serves both.  ``own``: the field points are
+    those panels' midpoints (the source layer's jump π·n on its own panel); ``surface``: those panels
+    lie on the free surface (η = 0) and are their own image, which then makes the same jump."""
+    px, py = fp[:, 0][:, None], fp[:, 1][:, None]
+    nx, ny = fn[:, 0][:, None], fn[:, 1][:, None]
+    out = []
+    for mirror in (False, True):
+        ax, ay, bx, by = sa[:, 0], sa[:, 1], sb[:, 0], sb[:, 1]
         if mirror:
             ax, bx = -ax, -bx
         ax, ay, bx, by = ax[None, :], ay[None, :], bx[None, :], by[None, :]
         v, gx, gy = _log_panel(px, py, ax, ay, bx, by)                  # ln r
-        if not mirror:
-            # on its own panel the fluid-side limit of ∇∫ln r ds is π·n (the source layer's jump)
-            idx = np.arange(len(pan.length))
-            gx[idx, idx] = math.pi * pan.normal[:, 0]
-            gy[idx, idx] = math.pi * pan.normal[:, 1]
         vi, gxi, gyi = _log_panel(px, py, ax, -ay, bx, -by)             # ln r₁ (image panel)
+        if own and not mirror:
+            # on its own panel the fluid-side limit of ∇∫ln r ds is π·n (the source layer's jump)
+            idx = np.arange(len(sa))
+            gx[idx, idx] = math.pi * fn[:, 0]
+            gy[idx, idx] = math.pi * fn[:, 1]
+            if surface:
+                gxi[idx, idx] = math.pi * fn[:, 0]
+                gyi[idx, idx] = math.pi * fn[:, 1]
         if nu is None:
             p_ = v - vi
             dgx, dgy = gx - gxi, gy - gyi
@@ -111,16 +134,19 @@ def _influence(pan: Panels, nu: float | None, parity: int):
                 s = 0.5 * (xg + 1.0)
                 qx, qy = ax + s * (bx - ax), ay + s * (by - ay)
                 X, Y = px - qx, py + qy
-                Z = Y + 1j * X
+                # G is even in X: evaluated at |X| (Z = Y + i|X|, off the branch cut of E1 and ln
+                # but at X = 0), its x-derivatives odd, hence zero at X = 0 (directly above each
+                # other: a vertical side's own points)
+                Z = Y + 1j * np.abs(X)
                 w = nu * Z
                 ew = np.exp(w) * exp1(w)
                 # remainder −2Re[e^{w}E1(w) + ln w] and the wave terms 2π e^{νY}(sin ν|X| + i cos νX)
                 rem = -2.0 * (ew + np.log(w)).real
                 wave = 2.0 * math.pi * np.exp(nu * Y) * (np.sin(nu * np.abs(X)) + 1j * np.cos(nu * X))
-                # derivatives: d/dZ[e^{νZ}E1(νZ) + ln(νZ)] = ν e^{νZ}E1(νZ); ∂Z/∂y = 1, ∂Z/∂x = i
+                # derivatives: d/dZ[e^{νZ}E1(νZ) + ln(νZ)] = ν e^{νZ}E1(νZ); ∂Z/∂y = 1, ∂Z/∂|X| = i
                 dF = nu * ew
                 drem_dy = -2.0 * dF.real
-                drem_dx = 2.0 * dF.imag
+                drem_dx = 2.0 * np.sign(X) * dF.imag
                 ey = np.exp(nu * Y)
                 dwave_dy = nu * wave
                 dwave_dx = 2.0 * math.pi * ey * nu * (np.sign(X) * np.cos(nu * X) - 1j * np.sin(nu * X))
@@ -128,22 +154,48 @@ def _influence(pan: Panels, nu: float | None, parity: int):
                 p_ = p_ + wgt * (rem + wave)
                 dgx = dgx + wgt * (drem_dx + dwave_dx)
                 dgy = dgy + wgt * (drem_dy + dwave_dy)
-        phi += sgn * p_
-        dn += sgn * (dgx * nx + dgy * ny)
-    return phi, dn
+        out += [p_ + 0j, dgx * nx + dgy * ny + 0j]
+    return tuple(out)
 
 
-def far_field_damping(pan: Panels, omega: float, mode: str, rho: float = 1025.0, g: float = 9.81) -> float:
+def lid_panels(pan: Panels) -> tuple[np.ndarray, np.ndarray]:
+    """Start and end points of the panels on a section's interior waterplane (y = 0, from the
+    centreline to the waterline's end), LID_SPACING body panels long on average."""
+    half = float(pan.b[-1, 0])
+    n = max(2, int(math.ceil(half / (LID_SPACING * float(np.mean(pan.length))))))
+    x = np.linspace(0.0, half, n + 1)
+    z = np.zeros(n + 1)
+    return np.column_stack([x[:-1], z[:-1]]), np.column_stack([x[1:], z[1:]])
+
+
+#: the lid's panels are this many times the body's mean panel length
+LID_SPACING = 1.0
+
+
+def _lid_parts(pan: Panels, nu: float):
+    """The extended system's pieces (:func:`solve_section` with ``lid``): sources on the body and on
+    the interior waterplane (the lid); the body's normal velocity on the body and ∂φ/∂y = 0 on the
+    lid's underside.  The interior problem then has a Dirichlet condition on the body and a Neumann
+    one on the lid — no eigenvalues, hence no irregular frequencies.  Returns the matrix's parts
+    (direct, mirror), the potential on the body's parts, and all source panels."""
+    la, lb = lid_panels(pan)
+    lmid = 0.5 * (la + lb)
+    down = np.column_stack([np.zeros(len(la)), -np.ones(len(la))])
+    bb = _source_field(pan.mid, pan.normal, pan.a, pan.b, nu, own=True)
+    bl = _source_field(pan.mid, pan.normal, la, lb, nu)
+    lb_ = _source_field(lmid, down, pan.a, pan.b, nu)
+    ll = _source_field(lmid, down, la, lb, nu, own=True, surface=True)
+    mat = [np.block([[bb[k], bl[k]], [lb_[k], ll[k]]]) for k in (1, 3)]
+    phi = [np.hstack([bb[k], bl[k]]) for k in (0, 2)]
+    return (phi[0], mat[0], phi[1], mat[1]), np.vstack([pan.a, la]), np.vstack([pan.b, lb])
+
+
+def far_field_damping(pan: Panels, omega: float, mode: str, rho: float = 1025.0, g: float = 9.81,
+                      lid: bool = True) -> float:
     """b_kk from the energy radiated to both sides: the amplitude C of the outgoing wave potential
     C·e^{νy − iν|x|} carries ρω|C|²/4 each way, so b = ρω(|C+|² + |C−|²)/2 (independent of the
     near-field pressure integral of :func:`solve_section`: a check of the damping)."""
-    nu = omega * omega / g
-    x, y = pan.mid[:, 0], pan.mid[:, 1]
-    nx, ny = pan.normal[:, 0], pan.normal[:, 1]
-    parity, vn = {"2": (-1, nx), "3": (+1, ny), "4": (-1, x * ny - y * nx)}[mode]
-    phi, dn = _influence(pan, nu, parity)
-    sigma = np.linalg.solve(dn, vn.astype(complex))
-    return rho * omega * abs(_far_amplitude(pan, sigma, nu, parity)) ** 2     # |C−| = |C+| by symmetry
+    return solve_section(pan, omega, rho, g, lid=lid)["far" + mode * 2]
 
 
 def first_irregular_frequency(breadth: float, draught: float, g: float = 9.81) -> float:
@@ -152,11 +204,12 @@ def first_irregular_frequency(breadth: float, draught: float, g: float = 9.81) -
     return math.sqrt(g * k / math.tanh(k * draught))
 
 
-def _far_amplitude(pan: Panels, sigma: np.ndarray, nu: float, parity: int) -> complex:
-    """Amplitude C+ of the outgoing wave potential C·e^{νy − iνx} of a source distribution (x → +∞)."""
+def _far_amplitude(sa: np.ndarray, sb: np.ndarray, sigma: np.ndarray, nu: float, parity: int) -> complex:
+    """Amplitude C+ of the outgoing wave potential C·e^{νy − iνx} of sources on the panels sa → sb
+    (x → +∞)."""
     c_plus = 0.0 + 0.0j
     for sgn, mirror in ((1.0, False), (float(parity), True)):
-        ax, ay, bx, by = pan.a[:, 0], pan.a[:, 1], pan.b[:, 0], pan.b[:, 1]
+        ax, ay, bx, by = sa[:, 0], sa[:, 1], sb[:, 0], sb[:, 1]
         if mirror:
             ax, bx = -ax, -bx
         L = np.hypot(bx - ax, by - ay)
@@ -167,27 +220,37 @@ def _far_amplitude(pan: Panels, sigma: np.ndarray, nu: float, parity: int) -> co
     return 2j * math.pi * c_plus
 
 
-def solve_section(pan: Panels, omega: float | None, rho: float = 1025.0, g: float = 9.81):
+def solve_section(pan: Panels, omega: float | None, rho: float = 1025.0, g: float = 9.81, lid: bool = True):
     """Added mass and damping per unit length at one frequency (None: infinite frequency).
 
+    ``lid`` (the default): the extended system of :func:`_lid_parts` — sources and ∂φ/∂y = 0 on the
+    interior waterplane as well — which has no irregular frequencies; without it, the plain source
+    method (wrong in bands around the interior problem's eigenfrequencies).  ω = ∞ has none and is
+    solved without.
+
     Also returns ``"far22"``, ``"far33"``, ``"far44"``: the damping from the radiated wave energy
-    of the same source distribution (ρω|C+|²).  Near an irregular frequency the plain source method
-    is wrong and the two disagree — the flag :func:`collsim.hydro.strip.hull_hydro` uses to drop
-    those frequencies."""
+    of the same source distribution (ρω|C+|²), a check of the pressure integral."""
     nu = None if omega is None or not np.isfinite(omega) else omega * omega / g
     x, y = pan.mid[:, 0], pan.mid[:, 1]
     nx, ny = pan.normal[:, 0], pan.normal[:, 1]
     roll_n = x * ny - y * nx
+    n = len(pan.length)
+    if lid and nu is not None:
+        parts, sa, sb = _lid_parts(pan, nu)
+    else:
+        parts, sa, sb = _source_field(pan.mid, pan.normal, pan.a, pan.b, nu, own=True), pan.a, pan.b
     out = {}
     far = {}
     for parity, modes in ((+1, {"3": ny}), (-1, {"2": nx, "4": roll_n})):
-        phi, dn = _influence(pan, nu, parity)
+        phi, mat = _with_parity(parts, parity)
+        rhs = np.zeros((mat.shape[0], len(modes)), complex)
+        rhs[:n] = np.column_stack(list(modes.values()))
+        sigmas = np.linalg.solve(mat, rhs)
         solution = {}
-        for k, vn in modes.items():
-            sigma = np.linalg.solve(dn, vn.astype(complex))
-            solution[k] = phi @ sigma
+        for c, k in enumerate(modes):
+            solution[k] = phi @ sigmas[:, c]
             if nu is not None:
-                far[k] = rho * omega * abs(_far_amplitude(pan, sigma, nu, parity)) ** 2
+                far[k] = rho * omega * abs(_far_amplitude(sa, sb, sigmas[:, c], nu, parity)) ** 2
         for j, nj in modes.items():
             for k in modes:
                 integral = 2.0 * np.sum(solution[k] * nj * pan.length)      # both halves

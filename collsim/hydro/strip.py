@@ -9,10 +9,10 @@ C_P = C_B/C_M is met (m = 2 and p = 3C_P − 2 for C_P ≥ 2/3, else p = 0 and m
 breadths are floored at 5 % of B.  Each station is a Lewis section (``collsim.hydro.lewis``),
 clamped to a conformal form where needed.
 
-2-D coefficients per section from ``collsim.hydro.section2d`` up to 4 × the first irregular
-frequency of the widest section (frequencies where the plain source method is spoilt by an
-irregular frequency are detected — pressure vs radiated-energy damping — and interpolated over),
-and at ω = ∞.  Integrated about the COG (x from the COG, roll
+2-D coefficients per section from ``collsim.hydro.section2d`` (with the interior waterplane's lid,
+which removes the irregular frequencies) up to 4 × the first irregular frequency the plain method
+would have for the widest section (a rectangle's, a scale of the frequencies that matter), and at
+ω = ∞.  Integrated about the COG (x from the COG, roll
 about the COG at KG − T above the waterline)::
 
     A22 = ∫a22 dx   A26 = ∫x a22 dx   A66 = ∫x² a22 dx   A24 = ∫a24,G dx   A46 = ∫x a24,G dx
@@ -45,7 +45,7 @@ from .lewis import lewis_section
 from .retardation import ogilvie_added_mass, retardation
 from .section2d import first_irregular_frequency, panels_from_contour, solve_section
 
-CACHE_VERSION = 3
+CACHE_VERSION = 4
 #: announces each hull computation (the CLI shows it on stderr)
 log = logging.getLogger("collsim.hydro")
 #: DOF pairs computed by strip theory (0-based: surge 0 … yaw 5)
@@ -143,31 +143,16 @@ def _cache_dir() -> Path:
     return Path(os.environ.get("COLLSIM_CACHE_DIR") or user_cache_path("collsim")) / "hydro"
 
 
-#: a frequency is dropped from a section's table where the pressure-integral damping of a mode
-#: differs from its radiated-energy damping by more than this share of the mode's peak damping
-IRREGULAR_TOL = 0.01
-
-
 def _section_table(b, t, sigma, omegas, rho, g, n_panels):
-    """A section's coefficients on ``omegas``; frequencies flagged as irregular are replaced by linear
-    interpolation between their good neighbours (the flag: pressure vs radiated-energy damping)."""
+    """A Lewis section's coefficients on ``omegas`` and at ω = ∞ (the panel method with the interior
+    waterplane's lid: no irregular frequencies, :func:`collsim.hydro.section2d.solve_section`)."""
     sec = lewis_section(b, t, sigma)
     pan = panels_from_contour(sec.contour(n_panels + 1))
     rows = [solve_section(pan, w, rho, g) for w in omegas]
     inf = solve_section(pan, None, rho, g)
     keys = ("a22", "a33", "a44", "a24", "b22", "b33", "b44", "b24")
     tab = {k: np.array([r[k] for r in rows]) for k in keys}
-    bad = np.zeros(len(omegas), bool)
-    for m in ("22", "33", "44"):
-        near = tab["b" + m]
-        far = np.array([r["far" + m] for r in rows])
-        scale = max(np.max(np.abs(far)), 1e-300)
-        bad |= np.abs(near - far) > IRREGULAR_TOL * scale
-    good = ~bad
-    if good.sum() >= 2 and bad.any():
-        for k in keys:
-            tab[k] = np.interp(omegas, omegas[good], tab[k][good])
-    return tab, {k: inf[k] for k in keys[:4]}, int(bad.sum())
+    return tab, {k: inf[k] for k in keys[:4]}
 
 
 #: the canonical size at which a hull shape is solved: every hull of that shape is this one scaled
@@ -204,8 +189,7 @@ def _canonical_plan(nd, dxl, zgl, live, n_freq, n_panels, top, ref_length):
     st[:, :3] *= ref_length
     w_irr = first_irregular_frequency(float(st[live, 1].max()), float(st[live, 2].max()), REF_G)
     omegas = np.linspace(0.02 * w_irr, top * w_irr, n_freq)
-    key_data = {"v": CACHE_VERSION, "stations": nd.tolist(), "live": live.tolist(), "dx": dxl, "zg": zgl, "n_freq": n_freq, "top": top, "panels": n_panels, "ref": ref_length,
-                "irregular_tol": IRREGULAR_TOL}
+    key_data = {"v": CACHE_VERSION, "stations": nd.tolist(), "live": live.tolist(), "dx": dxl, "zg": zgl, "n_freq": n_freq, "top": top, "panels": n_panels, "ref": ref_length}
     key = hashlib.sha256(json.dumps(key_data, sort_keys=True).encode()).hexdigest()[:24]
     return st, dxl * ref_length, zgl * ref_length, omegas, _cache_dir() / f"{key}.npz"
 
@@ -228,13 +212,14 @@ def surge_added_mass(ship, rho: float) -> float:
 
 
 def hull_hydro(ship, rho: float, g: float, n_stations: int = 12, n_freq: int = 64, n_panels: int = 32,
-               cache: bool = True, top: float = 4.0) -> HullHydro:
+               cache: bool = True, top: float = 4.0, method: str = "solved") -> HullHydro:
     """Strip-theory A(ω), B(ω), A∞ of a ship (about its COG): its hull shape (:func:`hull_shape`) is
     solved once, at the canonical size (REF_LENGTH, REF_RHO, REF_G), and scaled to the ship — so a
     fleet of geometrically similar ships costs one solve, and every ship's numbers are the same
-    whichever of them came first."""
+    whichever of them came first.  ``method = "interpolated"``: the strips' 2-D coefficients from the
+    shipped section table (:mod:`collsim.hydro.section_table`) instead of the panel method."""
     nd, dxl, zgl, live = hull_shape(ship, rho, n_stations)
-    canon = canonical_hydro(nd, dxl, zgl, live, n_freq, n_panels, top, cache, ship.key)
+    canon = canonical_hydro(nd, dxl, zgl, live, n_freq, n_panels, top, cache, ship.key, method)
     hh = scale_hydro(canon, ship.length, rho, g)
     a11 = surge_added_mass(ship, rho)
     hh.A[:, 0, 0] = a11
@@ -249,10 +234,21 @@ def shape_id(ship, rho: float, n_stations: int = 12, n_freq: int = 64, n_panels:
     return _canonical_plan(nd, dxl, zgl, live, n_freq, n_panels, top, REF_LENGTH)[-1].stem
 
 
-def canonical_hydro(nd, dxl, zgl, live, n_freq=64, n_panels=32, top=4.0, cache=True, who="") -> HullHydro:
+def canonical_hydro(nd, dxl, zgl, live, n_freq=64, n_panels=32, top=4.0, cache=True, who="",
+                    method="solved") -> HullHydro:
     """A hull shape's coefficients at the canonical size (without surge), read from or written to
-    the disk cache and kept per process."""
+    the disk cache and kept per process; ``method`` "solved" (the panel method per strip) or
+    "interpolated" (the section table; never written to disk: it is as fast to redo)."""
     st, dx, zg, omegas, path = _canonical_plan(nd, dxl, zgl, live, n_freq, n_panels, top, REF_LENGTH)
+    if method == "interpolated":
+        path = path.with_name(path.stem + "-interpolated.npz")
+        if path in _LOADED:
+            return _LOADED[path]
+        A, Bm, Ai = _strip_sums(st[live], dx, zg, omegas, REF_RHO, REF_G, n_panels, interpolated=True)
+        hh = _LOADED[path] = HullHydro(omega=omegas, A=A, B=Bm, A_inf=Ai, stations=st)
+        if len(_LOADED) > 4096:
+            _LOADED.clear()
+        return hh
     if cache and path in _LOADED:
         return _LOADED[path]
     if cache and path.exists():
@@ -274,8 +270,12 @@ def canonical_hydro(nd, dxl, zgl, live, n_freq=64, n_panels=32, top=4.0, cache=T
     return hh
 
 
-def _strip_sums(strips, dx, zg, omegas, rho, g, n_panels):
-    """The strips' 2-D coefficients integrated about the COG (``zg`` its height above the waterline)."""
+def _strip_sums(strips, dx, zg, omegas, rho, g, n_panels, interpolated=False):
+    """The strips' 2-D coefficients integrated about the COG (``zg`` its height above the waterline);
+    ``interpolated``: each strip from the section table where it lies inside it."""
+    from .section_table import in_table, interpolated_section, load_table
+
+    use_table = interpolated and load_table() is not None
     n_freq = len(omegas)
     A = np.zeros((n_freq, 6, 6))
     Bm = np.zeros((n_freq, 6, 6))
@@ -284,8 +284,11 @@ def _strip_sums(strips, dx, zg, omegas, rho, g, n_panels):
     for x, b, t, sig in strips:
         k = (round(b, 12), round(t, 12), round(sig, 12))
         if k not in done:                              # the parallel middle body repeats one section
-            done[k] = _section_table(b, t, sig, omegas, rho, g, n_panels)
-        tab, inf, _ = done[k]
+            if use_table and in_table(b, t, sig, omegas, g):
+                done[k] = interpolated_section(b, t, sig, omegas, rho, g)
+            else:
+                done[k] = _section_table(b, t, sig, omegas, rho, g, n_panels)
+        tab, inf = done[k]
         for target, src, pre in ((A, tab, "a"), (Bm, tab, "b"), (Ai, inf, "a")):
             s22, s33 = src[pre + "22"], src[pre + "33"]
             s44 = src[pre + "44"] + 2 * zg * src[pre + "24"] + zg * zg * s22

@@ -61,6 +61,10 @@ class Solver:
     radiation: str = fld("memory", kind=str, rule=one_of("memory", "constant", "none"))
     memory_method: str = fld("state_space", kind=str, rule=one_of("state_space", "convolution"),
                              doc="how the memory integral is evaluated (radiation = 'memory')")
+    hull_coefficients: str = fld("solved", kind=str, rule=one_of("solved", "interpolated"),
+                                 doc="radiation = 'memory': each hull shape's strips solved by the panel method, "
+                                     "or interpolated in the shipped table of Lewis sections (fleets of "
+                                     "differently shaped ships)")
     drag: bool = fld(True, kind=bool)
     restoring: bool = fld(True, kind=bool)
     sloshing: bool = fld(True, kind=bool)
