@@ -11,16 +11,24 @@ numbers, hence the same angles, locations and speed fractions).  Each is timed e
 and validating every case, packing (hydrodynamics, sloshing, bows per distinct ship), the kernel,
 writing Parquet — after a warm-up that puts the hull shapes in the cache, alternately, best of
 ``--repeats``.
+
+A third sweep, ``--shape-samples`` cases (0: skip it), is the fleet with its ships' loading varied as
+well: each striking ship's draught (and displacement) drawn between 75 % and 100 % of the scaled
+design draught, so that every case has a hull shape of its own (B/T differs), with
+``solver.hull_coefficients = "interpolated"`` — what a fleet of different shapes costs per ship
+(the hull's coefficients from the section table, its retardation functions transformed and fitted).
 """
 from __future__ import annotations
 
 import argparse
 import copy
+import os
 import tempfile
 import time
 from pathlib import Path
 
 from collsim.design import load_sweep, sweep_from_dict
+from collsim.model.scenario import read_toml
 from collsim.runner import run_sweep
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -37,6 +45,20 @@ def sweeps(samples: int):
     return sweep_from_dict(src), sweep_from_dict(one)
 
 
+def shapes_sweep(samples: int, seed: int = 2028):
+    """The fleet with each ship's loading drawn too: a hull shape per case, interpolated coefficients."""
+    fleet = load_sweep(ROOT / "scenarios" / "sweep_fleet.toml")
+    src = copy.deepcopy(fleet.source)
+    base = read_toml(ROOT / "scenarios" / src["base"])
+    base.setdefault("solver", {})["hull_coefficients"] = "interpolated"
+    src["base"] = base
+    src["sweep"].update(samples=samples, chunk_size=1024, seed=seed)
+    src["sweep"]["parameters"]["var.load"] = {"distribution": "uniform", "low": 0.75, "high": 1.0}
+    src["sweep"]["derived"]["striking.draught"] = "2.1 * var.scale * var.load"
+    src["sweep"]["derived"]["striking.mass"] = "1.1304e6 * var.scale^3 * var.load"
+    return sweep_from_dict(src)
+
+
 def timed(sw) -> tuple[float, int]:
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
@@ -49,6 +71,7 @@ def main(argv=None) -> int:
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--samples", type=int, default=10_000)
     ap.add_argument("--repeats", type=int, default=2)
+    ap.add_argument("--shape-samples", type=int, default=500)
     args = ap.parse_args(argv)
     fleet, one = sweeps(args.samples)
     small_fleet, small_one = sweeps(64)
@@ -64,6 +87,21 @@ def main(argv=None) -> int:
     for name in ("one ship", "fleet"):
         print(f"  {name:9} {best[name]:8.1f} s  {args.samples / best[name]:7.0f} cases/s  ({ok[name]} ok)")
     print(f"  fleet / one ship: {best['fleet'] / best['one ship']:.2f} (target ≤ 2)")
+    if args.shape_samples:
+        n = args.shape_samples
+        with tempfile.TemporaryDirectory() as cache:   # every shape new, none on disk from an earlier run
+            before = os.environ.get("COLLSIM_CACHE_DIR")
+            os.environ["COLLSIM_CACHE_DIR"] = cache
+            try:
+                t, n_ok = timed(shapes_sweep(n))
+            finally:
+                if before is None:
+                    os.environ.pop("COLLSIM_CACHE_DIR")
+                else:
+                    os.environ["COLLSIM_CACHE_DIR"] = before
+        print(f"{n} cases, each with a hull shape of its own (draught 75–100 %, interpolated coefficients), "
+              f"cold cache, once:\n  shapes    {t:8.1f} s  {n / t:7.1f} cases/s  ({n_ok} ok): "
+              f"{1000 * (t / n - best['fleet'] / args.samples):.0f} ms more per case than the one-shape fleet")
     return 0
 
 

@@ -184,7 +184,7 @@ def test_a_hull_computation_is_announced_and_a_cached_one_is_not(tmp_path, monke
 
 
 def test_the_cli_shows_the_hull_notices_on_stderr_unless_quiet(tmp_path, monkeypatch):
-    """The CLI routes the hydro layer's notices to stderr (a cold hull takes about 20 s)."""
+    """The CLI routes the hydro layer's notices to stderr (a cold hull takes about 16 s)."""
     from click.testing import CliRunner
 
     import collsim.pack as pack
@@ -193,9 +193,9 @@ def test_the_cli_shows_the_hull_notices_on_stderr_unless_quiet(tmp_path, monkeyp
 
     real = pack.hull_hydro
 
-    def noisy(ship, rho, g):                       # as if the hull were not cached
+    def noisy(ship, rho, g, **kw):                 # as if the hull were not cached
         log.info("computing the radiation coefficients of the %s hull", ship.key)
-        return real(ship, rho, g)
+        return real(ship, rho, g, **kw)
 
     monkeypatch.setattr(pack, "hull_hydro", noisy)
     args = ["run", str(BASE), "--out", str(tmp_path / "o"), "--no-timeseries"]
