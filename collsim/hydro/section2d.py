@@ -86,12 +86,6 @@ def _log_panel(px, py, ax, ay, bx, by):
     return val, gx, gy
 
 
-def _influence(pan: Panels, nu: float | None, parity: int):
-    """Matrices Φ (potential at collocation points per unit σ) and D (normal derivative), including
-    the mirror panels with sign ``parity`` (+1 symmetric, −1 antisymmetric).  ``nu`` None: ν = ∞."""
-    return _with_parity(_source_field(pan.mid, pan.normal, pan.a, pan.b, nu, own=True), parity)
-
-
 def _with_parity(parts, parity: int):
     """(Φ, D) of a source set with its mirror image of sign ``parity`` from :func:`_source_field`'s parts."""
     phi, dn, phi_m, dn_m = parts
@@ -168,7 +162,9 @@ def lid_panels(pan: Panels) -> tuple[np.ndarray, np.ndarray]:
     return np.column_stack([x[:-1], z[:-1]]), np.column_stack([x[1:], z[1:]])
 
 
-#: the lid's panels are this many times the body's mean panel length
+#: the lid's panels are this many times the body's mean panel length (measured on four Lewis sections
+#: up to 4 × the first irregular frequency: 0.5 changes nothing; 2 and 3 let the pressure and the
+#: radiated-energy damping drift apart by 1–18 % and 8–30 % of the peak, against 0.7–1.2 % at 1)
 LID_SPACING = 1.0
 
 

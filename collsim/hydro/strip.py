@@ -238,17 +238,12 @@ def canonical_hydro(nd, dxl, zgl, live, n_freq=64, n_panels=32, top=4.0, cache=T
                     method="solved") -> HullHydro:
     """A hull shape's coefficients at the canonical size (without surge), read from or written to
     the disk cache and kept per process; ``method`` "solved" (the panel method per strip) or
-    "interpolated" (the section table; never written to disk: it is as fast to redo)."""
+    "interpolated" (the section table; cached under its own name — a strip outside the table is
+    still solved, e.g. the end strips of a hull with B/T < 2, whose b/t falls below 0.1)."""
     st, dx, zg, omegas, path = _canonical_plan(nd, dxl, zgl, live, n_freq, n_panels, top, REF_LENGTH)
-    if method == "interpolated":
+    interpolated = method == "interpolated"
+    if interpolated:
         path = path.with_name(path.stem + "-interpolated.npz")
-        if path in _LOADED:
-            return _LOADED[path]
-        A, Bm, Ai = _strip_sums(st[live], dx, zg, omegas, REF_RHO, REF_G, n_panels, interpolated=True)
-        hh = _LOADED[path] = HullHydro(omega=omegas, A=A, B=Bm, A_inf=Ai, stations=st)
-        if len(_LOADED) > 4096:
-            _LOADED.clear()
-        return hh
     if cache and path in _LOADED:
         return _LOADED[path]
     if cache and path.exists():
@@ -256,11 +251,14 @@ def canonical_hydro(nd, dxl, zgl, live, n_freq=64, n_panels=32, top=4.0, cache=T
         hh = _LOADED[path] = HullHydro(omega=d["omega"], A=d["A"], B=d["B"], A_inf=d["A_inf"],
                                        stations=d["stations"])
         return hh
-    log.info("computing the radiation coefficients of the %s hull (once per hull shape, about 20 s; cached in %s)",
-             who or "a", path.parent)
-    A, Bm, Ai = _strip_sums(st[live], dx, zg, omegas, REF_RHO, REF_G, n_panels)
+    if not interpolated:
+        log.info("computing the radiation coefficients of the %s hull (once per hull shape, about 16 s; cached in %s)",
+                 who or "a", path.parent)
+    A, Bm, Ai = _strip_sums(st[live], dx, zg, omegas, REF_RHO, REF_G, n_panels, interpolated=interpolated)
     hh = HullHydro(omega=omegas, A=A, B=Bm, A_inf=Ai, stations=st)
     if cache:
+        if len(_LOADED) > 4096:
+            _LOADED.clear()
         try:
             write_atomic(path, lambda tmp: np.savez(tmp, omega=omegas, A=A, B=Bm, A_inf=Ai, stations=st),
                          suffix=".tmp.npz")
