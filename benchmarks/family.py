@@ -12,8 +12,9 @@ around the member by a seeded generator (``numpy.random.default_rng(2026)``). Pe
 - throughput on all cores (the batch kernel over its cases, after a warm-up);
 - cost per case, median and 95th percentile (each case run alone on one core, serial kernel);
 - steps per case and cost per step (median), the quantity #16 wants nearly constant across members;
-- accuracy of the default resolution against a refined run (contact elements × 2 and half the time
-  step) on the member's first three cases: deformation energy and maximum penetration.
+- accuracy of the default resolution against a four-times-refined run (contact elements × 4, at
+  most 400, and half the time step — #16's reference) on the member's first three cases:
+  deformation energy and maximum penetration.
 
 And for the whole family: all its cases over all its time (cases/s), and the spread of the cost per
 step (largest / smallest member).
@@ -80,11 +81,12 @@ def per_case_costs(packed, n):
 
 
 def accuracy(scns, k=3):
-    """Default vs refined (contact elements × 2, half the step): relative errors of energy and penetration."""
+    """Default vs four-times refined (contact elements × 4, half the step): relative errors of energy and
+    penetration, the worst of the first ``k`` cases."""
     e_err, p_err = [], []
     for scn in scns[:k]:
         a = collsim.simulate(scn, timeseries=False)
-        fine = scn.replace(**{"solver.contact_elements": min(400, 2 * scn.solver.contact_elements),
+        fine = scn.replace(**{"solver.contact_elements": min(400, 4 * scn.solver.contact_elements),
                               "solver.time_step": scn.time_step / 2})
         b = collsim.simulate(fine, timeseries=False)
         e_err.append(abs(a.energy.deformation_energy.iloc[0] / b.energy.deformation_energy.iloc[0] - 1))
