@@ -34,12 +34,16 @@ from collsim.runner import run_sweep
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def sweeps(samples: int):
-    fleet = load_sweep(ROOT / "scenarios" / "sweep_fleet.toml")
-    src = copy.deepcopy(fleet.source)
+def _fleet_source(samples: int) -> dict:
+    """scenarios/sweep_fleet.toml as a dict, with ``samples`` cases in chunks of 1024."""
+    src = copy.deepcopy(load_sweep(ROOT / "scenarios" / "sweep_fleet.toml").source)
     src["base"] = str(ROOT / "scenarios" / src["base"])
-    src["sweep"]["samples"] = samples
-    src["sweep"]["chunk_size"] = 1024
+    src["sweep"].update(samples=samples, chunk_size=1024)
+    return src
+
+
+def sweeps(samples: int):
+    src = _fleet_source(samples)
     one = copy.deepcopy(src)
     one["sweep"]["parameters"]["striking.length"] = {"distribution": "discrete", "values": [80.15]}
     return sweep_from_dict(src), sweep_from_dict(one)
@@ -47,12 +51,11 @@ def sweeps(samples: int):
 
 def shapes_sweep(samples: int, seed: int = 2028):
     """The fleet with each ship's loading drawn too: a hull shape per case, interpolated coefficients."""
-    fleet = load_sweep(ROOT / "scenarios" / "sweep_fleet.toml")
-    src = copy.deepcopy(fleet.source)
-    base = read_toml(ROOT / "scenarios" / src["base"])
+    src = _fleet_source(samples)
+    base = read_toml(src["base"])
     base.setdefault("solver", {})["hull_coefficients"] = "interpolated"
     src["base"] = base
-    src["sweep"].update(samples=samples, chunk_size=1024, seed=seed)
+    src["sweep"]["seed"] = seed
     src["sweep"]["parameters"]["var.load"] = {"distribution": "uniform", "low": 0.75, "high": 1.0}
     src["sweep"]["derived"]["striking.draught"] = "2.1 * var.scale * var.load"
     src["sweep"]["derived"]["striking.mass"] = "1.1304e6 * var.scale^3 * var.load"

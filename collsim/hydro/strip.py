@@ -44,6 +44,7 @@ from .._atomic import write_atomic
 from .lewis import lewis_section
 from .retardation import ogilvie_added_mass, retardation
 from .section2d import first_irregular_frequency, panels_from_contour, solve_section
+from .section_table import KEYS, in_table, interpolated_section, load_table
 
 CACHE_VERSION = 4
 #: announces each hull computation (the CLI shows it on stderr)
@@ -150,9 +151,8 @@ def _section_table(b, t, sigma, omegas, rho, g, n_panels):
     pan = panels_from_contour(sec.contour(n_panels + 1))
     rows = [solve_section(pan, w, rho, g) for w in omegas]
     inf = solve_section(pan, None, rho, g)
-    keys = ("a22", "a33", "a44", "a24", "b22", "b33", "b44", "b24")
-    tab = {k: np.array([r[k] for r in rows]) for k in keys}
-    return tab, {k: inf[k] for k in keys[:4]}
+    tab = {k: np.array([r[k] for r in rows]) for k in KEYS}
+    return tab, {k: inf[k] for k in KEYS[:4]}
 
 
 #: the canonical size at which a hull shape is solved: every hull of that shape is this one scaled
@@ -271,8 +271,6 @@ def canonical_hydro(nd, dxl, zgl, live, n_freq=64, n_panels=32, top=4.0, cache=T
 def _strip_sums(strips, dx, zg, omegas, rho, g, n_panels, interpolated=False):
     """The strips' 2-D coefficients integrated about the COG (``zg`` its height above the waterline);
     ``interpolated``: each strip from the section table where it lies inside it."""
-    from .section_table import in_table, interpolated_section, load_table
-
     use_table = interpolated and load_table() is not None
     n_freq = len(omegas)
     A = np.zeros((n_freq, 6, 6))
