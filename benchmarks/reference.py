@@ -39,6 +39,54 @@ def rot(phi, theta, psi):
 GL_X, GL_W = np.polynomial.legendre.leggauss(16)
 
 
+
+ROWS = 6
+
+
+def covered_length(a2, b1, c0, h):
+    """Length of {x in [-h, h]: a2 x^2 + b1 x + c0 > 0}, elementwise."""
+    lin_r = -c0 / np.where(b1 == 0, 1.0, b1)
+    lin = np.where(b1 == 0, np.where(c0 > 0, 2 * h, 0.0),
+                   np.where(b1 > 0, np.clip(h - lin_r, 0, 2 * h), np.clip(lin_r + h, 0, 2 * h)))
+    disc = b1 * b1 - 4 * a2 * c0
+    q = -0.5 * (b1 + np.copysign(np.sqrt(np.maximum(disc, 0.0)), b1))
+    qs = np.where(q == 0, 1.0, q)
+    r1 = q / np.where(a2 == 0, 1.0, a2)
+    r2 = c0 / qs
+    lo, hi = np.minimum(r1, r2), np.maximum(r1, r2)
+    inside = np.maximum(0.0, np.minimum(hi, h) - np.maximum(lo, -h))
+    quad = np.where(a2 < 0, inside, 2 * h - inside)
+    flat = np.where(a2 > 0, 2 * h, 0.0)
+    quad = np.where((disc <= 0) | (q == 0), flat, quad)
+    return np.where(a2 == 0, lin, quad)
+
+
+def coverage(depth, pu, pw, cuu, cuw, cww, du, dw, eps):
+    """Covered fraction of the cells: the face's depth as its quadratic over each cell, exact along the
+    direction of larger variation on ROWS rows, exact where the covered part is an ellipse inside the cell."""
+    ec = 0.125 * (np.abs(cuu) * du * du + 2 * np.abs(cuw) * du * dw + np.abs(cww) * dw * dw)
+    whole = np.abs(depth) >= 0.5 * eps + ec
+    det = cuu * cww - cuw * cuw
+    dets = np.where(det == 0, 1.0, det)
+    xs = (cuw * pw - cww * pu) / dets
+    ys = (cuw * pu - cuu * pw) / dets
+    dmax = depth + 0.5 * (pu * xs + pw * ys)
+    ell = (cuu < 0) & (det > 0)
+    rx = np.sqrt(np.maximum(-2 * dmax * cww / dets, 0.0))
+    ry = np.sqrt(np.maximum(-2 * dmax * cuu / dets, 0.0))
+    ell_in = ell & ((dmax <= 0) | ((np.abs(xs) + rx <= 0.5 * du) & (np.abs(ys) + ry <= 0.5 * dw)))
+    ell_cov = np.where(dmax <= 0, 0.0, 2 * np.pi * np.maximum(dmax, 0.0) / np.sqrt(np.abs(dets)) / (du * dw))
+    along_w = np.abs(pw) * dw + 0.25 * np.abs(cww) * dw * dw > np.abs(pu) * du + 0.25 * np.abs(cuu) * du * du
+    tot_u = np.zeros_like(depth)
+    tot_w = np.zeros_like(depth)
+    for m in range(ROWS):
+        y = (m + 0.5) * (dw / ROWS) - 0.5 * dw
+        tot_u = tot_u + covered_length(0.5 * cuu, pu + cuw * y, depth + pw * y + 0.5 * cww * y * y, 0.5 * du)
+        x = (m + 0.5) * (du / ROWS) - 0.5 * du
+        tot_w = tot_w + covered_length(0.5 * cww, pw + cuw * x, depth + pu * x + 0.5 * cuu * x * x, 0.5 * dw)
+    rows = np.where(along_w, tot_w / (ROWS * dw), tot_u / (ROWS * du))
+    return np.where(whole, (depth > 0).astype(float), np.where(ell_in, ell_cov, rows))
+
 class ReferenceCase:
     def __init__(self, scenario):
         if any(s.tanks for s in (scenario.striking, scenario.struck)) or scenario.struck.hull_girder:
@@ -155,9 +203,11 @@ class ReferenceCase:
             gss = 2 * alpha
             suu = -(guu + 2 * gus * su + gss * su * su) / sq
             sww = -(gww + 2 * gws * sw + gss * sw * sw) / sq
+            guw = h11 * E1[1] * E2[1] + h22 * E1[2] * E2[2]
+            suw = -(guw + gus * sw + gws * su + gss * su * sw) / sq
             with np.errstate(divide="ignore", invalid="ignore"):
-                cov = np.where(eps > 0, np.clip(0.5 + (depth + cosa * (suu * du * du + sww * dw * dw) / 24) / eps, 0, 1),
-                               (depth > 0).astype(float))
+                cov = coverage(depth, ne1 + cosa * su, ne2 + cosa * sw, cosa * suu, cosa * suw, cosa * sww, du, dw,
+                               eps)
             sub = self.grid[i0:i1, j0:j1]
             dold = sub.copy()
             upd = ok & (depth > dold)

@@ -216,6 +216,8 @@ def pack_case(scenario: Scenario) -> np.ndarray:
     row[L.CP_ROLL_LIMIT] = math.radians(sol.roll_limit)
     if scenario.striking.bow.shape != "paraboloid":
         pack_table_bow_case(scenario, row)
+    else:
+        pack_paraboloid_grid(scenario, row)
     if sol.contact_cell is not None:
         row[L.CP_GRID_DU], row[L.CP_GRID_DW] = sol.contact_cell
     return row
@@ -250,6 +252,40 @@ def pack_side(scenario: Scenario, row: np.ndarray) -> None:
 GRID_FLOOR = 1.0 / 240.0
 #: at most this many crush-grid cells per case (the cells grow to stay within it)
 GRID_MAX_CELLS = 2_000_000
+
+
+def expected_axial_advance(scenario: Scenario) -> float:
+    """How far along its axis the paraboloid is expected to advance into the side [m]: 1.25 × the decoupled
+    penetration (Minorsky's normal energy on the paraboloid's closed-form force law, a layered side's
+    pressures over depth included) over sin β, at most the bulb's usable length."""
+    from .decoupled import decoupled_damage, minorsky
+
+    bow = scenario.striking.bow
+    sb = abs(math.sin(math.radians(scenario.collision.angle)))
+    depth, _ = decoupled_damage(scenario, minorsky(scenario))
+    if not depth > 0.0 or sb <= 0.0:
+        return bow.length
+    return min(1.25 * depth / sb, bow.length)
+
+
+def pack_paraboloid_grid(scenario: Scenario, row: np.ndarray) -> None:
+    """The paraboloid's crush-grid cells, sized from the contact patch the case develops: the cut of the
+    side plane at the expected axial advance s (:func:`expected_axial_advance`) projects on the grid plane
+    as the bulb's section of half axes a·√(s/c), b·√(s/c); ``contact_elements`` cells across its width
+    and its height, at least 1/240 of the bulb's section at its usable length, and grown to keep the
+    grid (the whole section plus the sliding allowance, ``collsim.kernels.case.grid_geometry``) within
+    GRID_MAX_CELLS (docs/model.md §4 "Resolution")."""
+    bow, sol = scenario.striking.bow, scenario.solver
+    rr = math.sqrt(bow.length / bow.c)
+    r = max(math.sqrt(expected_axial_advance(scenario) / bow.c), GRID_FLOOR * rr)
+    du = 2.0 * bow.a * r / sol.contact_elements
+    dw = 2.0 * bow.b * r / sol.contact_elements
+    beta = math.radians(scenario.collision.angle)
+    half_u = (1.2 * bow.a * rr + row[L.CP_SLIDE] * max(abs(math.sin(beta)), 0.3)
+              + 0.2 * bow.length * abs(math.cos(beta)))
+    half_w = 1.3 * bow.b * rr
+    grow = math.sqrt(max(4.0 * half_u * half_w / (du * dw) / GRID_MAX_CELLS, 1.0))
+    row[L.CP_GRID_DU], row[L.CP_GRID_DW] = du * grow, dw * grow
 
 
 def pack_table_bow_case(scenario: Scenario, row: np.ndarray) -> None:

@@ -177,8 +177,9 @@ def test_a_stem_pressed_normally_into_a_virgin_side_gives_sigma_times_its_cut_ar
     front pushes the foam down too, and nothing above the bow's deck pushes back: the resultant of a
     uniform pressure on an open cap is σ_c × (cut area along the normal − the deck's area inside the
     side, upwards), so the vertical force on B is −σ_c·A_deck (the divergence theorem; to 1 %), and
-    none along the side.  At the case's own crush grid (sized for its 4 m/s collision) the normal force
-    converges towards the same value as the cells shrink."""
+    none along the side.  At the case's own crush grid (sized for its 4 m/s collision, 48 cells across
+    its patch: at δ = 0.3 m the cut spans a few of the default 24) the normal force converges towards the
+    same value as the cells shrink."""
     cell = {"solver.contact_cell": [0.025, 0.075]}
     scn = stem_only_scenario(**cell)
     f, d = pressed(scn, delta)
@@ -192,7 +193,7 @@ def test_a_stem_pressed_normally_into_a_virgin_side_gives_sigma_times_its_cut_ar
     errs = [abs(-pressed(stem_only_scenario(**{"solver.contact_cell": c}), delta)[0][1] / expected - 1)
             for c in ([0.1, 0.3], [0.05, 0.15])]
     assert errs[1] < errs[0] or errs[1] < 0.003
-    f0, _ = pressed(stem_only_scenario(), delta)
+    f0, _ = pressed(stem_only_scenario(**{"solver.contact_elements": 48}), delta)
     assert -f0[1] == pytest.approx(expected, rel=0.02)
 
 

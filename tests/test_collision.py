@@ -257,12 +257,14 @@ TWO_LAYERS = [{"depth": [0.0, 0.65], "pressure": 5.0e6, "member": "outer_shell"}
 def test_a_bulb_and_stem_bow_buried_to_its_deck_crushes_what_it_records(over):
     """A bulb-and-stem bow driven deep into a soft side (no friction: it goes deeper), where the ships
     heave and pitch with the stem buried to the deck: the crushing work against Σ p × the crushed
-    volume of the crush history, at the default 48 elements.  When a bow's deck rose into the side,
+    volume of the crush history, at 48 elements across the patch (the deck's mechanism, not the
+    default resolution, is what this checks).  When a bow's deck rose into the side,
     the columns it entered counted their whole section (−15 % for the blunt stem, −6 % oblique, −4 % soft,
     −9.5 % two layers, non-convergent) while the deck did no work; with the section fraction recorded and
     the deck a face (docs/model.md §4.1) the two agree to the contact's resolution (≤ 0.3 %)."""
     scn = collsim.load_scenario(SCENARIOS / "full_scale_layered_double_side.toml").replace(
-        **over, **{"struck.side.friction_coefficient": 0.0, "struck.side.springback": 0.02})
+        **over, **{"struck.side.friction_coefficient": 0.0, "struck.side.springback": 0.02,
+                   "solver.contact_elements": 48})
     res = collsim.simulate(scn, timeseries=False)
     e = res.energy.iloc[0]
     members = sum(e[f"member_energy_{m}"] for m in L.MEMBER_TYPES)

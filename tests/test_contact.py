@@ -143,9 +143,9 @@ def test_convergence_as_the_element_grid_is_refined():
         f, _ = indent(h, 0.01)
         errors.append(abs(-f[1] / (SIGMA * cut_area(bow, 60.0, 0.01)) - 1))
     print("oracle-2 error vs elements 16/32/64/128:", errors)
-    assert errors[-1] < 0.002
-    assert errors[-1] < errors[0] / 8                    # second order on average
-    assert all(b < a * 1.2 for a, b in zip(errors, errors[1:]))
+    # with the curved coverage (docs/model.md §4) 2e-5 … 1e-7; the linear ramps gave 5.3, 1.05, 0.26, 0.01 %
+    assert max(errors) < 5e-4
+    assert errors[-1] < 1e-5
 
 
 def test_springback_unloading_is_linear_over_the_springback_distance():

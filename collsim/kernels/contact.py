@@ -75,7 +75,8 @@ import numba
 
 from ._jit import jit
 from .complementary import mode_shape
-from .sides import (cell_half_extents, cumulative_pressure, depth_share, has_members, layer_pressure, layer_volumes, mean_pressure,
+from .sides import (cell_half_extents, cumulative_pressure, depth_share, has_members, layer_p, layer_pressure, layer_volumes,
+                    mean_pressure,
                     member_pressure, rupture_begin, rupture_end)
 from .fronts import edge_fraction, face_point_table, grid_box, table_deepest, table_footprint, table_heights
 from .layout import (BOW_TABLE, GR_DEPTH, GR_SECTION, BT_XREF, CS_BEYOND, CS_DOFF, CS_TABLE, CS_PEN, SH_BOW_SHAPE, N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
@@ -309,12 +310,82 @@ def coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table):
     suu = -(guu + 2.0 * gus * su + gss * su * su) / sq
     sww = -(gww + 2.0 * gws * sw + gss * sw * sw) / sq
     dm = depth + cosa * (suu * du * du + sww * dw * dw) / 24.0
-    if eps > 0.0:
-        cov = 0.5 + dm / eps
-        cov = min(max(cov, 0.0), 1.0)
-    else:
+    # the depth's curvature over the cell: how far the face departs from its tangent plane at a corner
+    guw = hyy * e11 * e21 + hzz * e12 * e22
+    if table:
+        guw += hyz * (e11 * e22 + e12 * e21)
+    suw = -(guw + gus * sw + gws * su + gss * su * sw) / sq
+    cuu = cosa * suu
+    cuw = cosa * suw
+    cww = cosa * sww
+    ec = 0.125 * (abs(cuu) * du * du + 2.0 * abs(cuw) * du * dw + abs(cww) * dw * dw)
+    if abs(depth) >= 0.5 * eps + ec:                 # the whole cell on one side of the plane
         cov = 1.0 if depth > 0.0 else 0.0
+    else:
+        cov = curved_coverage(depth, ne1 + cosa * su, ne2 + cosa * sw, cuu, cuw, cww, du, dw)
     return cov, su, sw, suu, sww, dm, eps
+
+
+#: rows per cell in :func:`curved_coverage`
+COVERAGE_ROWS = 6
+
+
+@jit(inline="always")
+def covered_length(a2, b1, c0, h):
+    """Length of {x ∈ [−h, h] : a2·x² + b1·x + c0 > 0}."""
+    if a2 == 0.0:
+        if b1 == 0.0:
+            return 2.0 * h if c0 > 0.0 else 0.0
+        r = -c0 / b1
+        if b1 > 0.0:
+            return min(max(h - r, 0.0), 2.0 * h)
+        return min(max(r + h, 0.0), 2.0 * h)
+    disc = b1 * b1 - 4.0 * a2 * c0
+    if disc <= 0.0:
+        return 2.0 * h if a2 > 0.0 else 0.0
+    q = -0.5 * (b1 + math.copysign(math.sqrt(disc), b1))
+    if q == 0.0:                                     # b1 = 0 = c0: a double root at 0
+        return 2.0 * h if a2 > 0.0 else 0.0
+    r1 = q / a2
+    r2 = c0 / q
+    if r1 > r2:
+        r1, r2 = r2, r1
+    inside = max(0.0, min(r2, h) - max(r1, -h))
+    return inside if a2 < 0.0 else 2.0 * h - inside
+
+
+@jit(inline="always")
+def curved_coverage(depth, pu, pw, cuu, cuw, cww, du, dw):
+    """Fraction of a cell below the side plane, the face's depth over the cell taken as its quadratic
+    depth + p·x + ½ xᵀC x (x from the cell's centre): exact along u on COVERAGE_ROWS rows across w
+    (midpoint rule), and exact outright where the covered part is an ellipse inside the cell (the
+    bulb's apex in a cell: its slope vanishes there, and rows would miss a patch smaller than a row)."""
+    hu = 0.5 * du
+    hw = 0.5 * dw
+    det = cuu * cww - cuw * cuw
+    if cuu < 0.0 and det > 0.0:                      # elliptic: the covered set is bounded
+        xs = (cuw * pw - cww * pu) / det             # the apex x* = −C⁻¹p
+        ys = (cuw * pu - cuu * pw) / det
+        dmax = depth + 0.5 * (pu * xs + pw * ys)
+        if dmax <= 0.0:
+            return 0.0
+        rx = math.sqrt(-2.0 * dmax * cww / det)      # the ellipse's half extents
+        ry = math.sqrt(-2.0 * dmax * cuu / det)
+        if abs(xs) + rx <= hu and abs(ys) + ry <= hw:
+            return 2.0 * math.pi * dmax / math.sqrt(det) / (du * dw)
+    tot = 0.0
+    if abs(pw) * dw + 0.25 * abs(cww) * dw * dw > abs(pu) * du + 0.25 * abs(cuu) * du * du:
+        # exact along the direction in which the depth varies more
+        hr = du / COVERAGE_ROWS
+        for m in range(COVERAGE_ROWS):
+            x = (m + 0.5) * hr - hu
+            tot += covered_length(0.5 * cww, pw + cuw * x, depth + pu * x + 0.5 * cuu * x * x, hw)
+        return tot / (COVERAGE_ROWS * dw)
+    hr = dw / COVERAGE_ROWS
+    for m in range(COVERAGE_ROWS):
+        y = (m + 0.5) * hr - hw
+        tot += covered_length(0.5 * cuu, pu + cuw * y, depth + pw * y + 0.5 * cww * y * y, hu)
+    return tot / (COVERAGE_ROWS * du)
 
 
 @jit(inline="always")
@@ -464,6 +535,13 @@ def column_element(i, j, fr, bw, cp, table, layered):
     cov_load = cov
     if layered:
         p = mean_pressure(cp, bw, int(cp[CP_LAYERS]), dm, eps)
+        # the first layer's share of an element straddling the side plane by the curved coverage, as the
+        # homogeneous side's (mean_pressure spreads the depth linearly over the element)
+        if eps > 0.0:
+            cov_lin = min(max(0.5 + dm / eps, 0.0), 1.0)
+        else:
+            cov_lin = 1.0 if dm > 0.0 else 0.0
+        p += layer_p(cp, bw, 0) * (cov - cov_lin)
         if has_members(cp):
             share = depth_share(dm, eps, cp[CP_MEMBER_W])
             if share > 0.0:

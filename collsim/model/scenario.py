@@ -71,9 +71,10 @@ class Solver:
     hull_bending: bool = fld(True, kind=bool)
     contact_update: str = fld("midpoint", kind=str, rule=one_of("midpoint", "step", "stage"))
     output_interval: int = fld(1, kind=int, rule=Rule(lambda v: v >= 1, "must be >= 1"))
-    contact_elements: int = fld(48, kind=int, rule=Rule(lambda v: 8 <= v <= 400, "must be in [8, 400]"),
-                                doc="integration elements across the bulb's width at its usable length (table "
-                                    "bows: across the width and height of the decoupled contact patch)")
+    contact_elements: int = fld(24, kind=int, rule=Rule(lambda v: 8 <= v <= 400, "must be in [8, 400]"),
+                                doc="integration elements across the width and the height of the contact patch "
+                                    "the case is expected to develop (the bow's cut at 1.25 × the decoupled "
+                                    "penetration)")
     contact_cell: tuple | None = fld(None, kind=tuple, length=2, unit="m", rule=positive(), optional=True,
                                      omit_default=True,
                                      doc="crush-grid cell size [horizontal, vertical] (default: from "
