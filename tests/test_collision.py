@@ -223,8 +223,8 @@ def test_crushing_work_equals_crushing_strength_times_crushed_volume(path):
     crushed in layer k), at the default step.  The force held at
     the step's start does 1.3–6.4 % less work than the volume it crushes (1.3 and 1.7 % for the
     full-scale bulb-and-stem cases with their 90 steps of contact); the midpoint force closes it to the
-    contact's spatial resolution (second order in the element size: 0.4–1.4 % at the default 48
-    elements, 0.03–0.35 % at 96, used here).  The check must tell the two apart: the held force's
+    contact's spatial resolution (second order in the element size: ±0.1 % at the default 24 elements
+    across the patch for the homogeneous sides, 0.5 % for the layered ones, ≤ 0.06 % at 96, used here).  The check must tell the two apart: the held force's
     deficit beyond three times the midpoint's own error and beyond 1 %."""
     scn = collsim.load_scenario(path).replace(**{"solver.contact_elements": 96})
     ratios = {}

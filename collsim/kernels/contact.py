@@ -225,23 +225,41 @@ def immersed_radius(sa, cs):
 
 @jit
 def footprint_box(sa, gg, RBA, cs, rstar):
-    """Columns (i0:i1, j0:j1) that can be in contact: the bounding box of the cylinder over the
-    section of radius r*, clipped to the grid (``grid_out`` if it had to be)."""
-    a, b, xt, zt = sa[SH_BOW_A], sa[SH_BOW_B], sa[SH_TIP_X], sa[SH_TIP_Z]
+    """Columns (i0:i1, j0:j1) that can be in contact, clipped to the grid (``grid_out`` if it had to be).
+
+    The bulb's point of normalised section coordinates (η, ζ) lies at the depth
+    D0 − n_x c (η² + ζ²) + a n_y η + b n_z ζ below the side plane: the immersed part of the bulb is the
+    disc of centre (a n_y, b n_z)/(2 n_x c) and radius √(ρ² + 4 n_x c D0)/(2 n_x c) in those
+    coordinates (its outer edge is r*).  The box bounds its projection along the columns: the disc's
+    centre line over the x range the disc's points span, widened by its radius along e1 and e2.  Where
+    r* reaches the usable rim, the box of the whole section of radius r* (the bulb's cylinder)."""
+    a, b, c, xt, zt = sa[SH_BOW_A], sa[SH_BOW_B], sa[SH_BOW_C], sa[SH_TIP_X], sa[SH_TIP_Z]
     e1x, e1y, e1z = gg[GG_E1], gg[GG_E1 + 1], gg[GG_E1 + 2]
     e2x, e2y, e2z = gg[GG_E2], gg[GG_E2 + 1], gg[GG_E2 + 2]
     ox, oy, oz = gg[GG_O], gg[GG_O + 1], gg[GG_O + 2]
     t0, t1, t2 = cs[CS_T], cs[CS_T + 1], cs[CS_T + 2]
-    sst = sa[SH_BOW_C] * rstar * rstar
+    ncx = cs[CS_NCX]
+    rrim = math.sqrt(sa[SH_BOW_LEN] / c)
+    yc = 0.0
+    zc = zt
+    rad = rstar
+    r_in = 0.0
+    if rstar < rrim:                                 # the immersed disc lies within the usable rim
+        rad = math.sqrt(max(cs[CS_RHO] * cs[CS_RHO] + 4.0 * ncx * cs[CS_D0], 0.0)) / (2.0 * ncx)
+        eta = a * cs[CS_NA + 1] / (2.0 * ncx)
+        zeta = b * cs[CS_NA + 2] / (2.0 * ncx)
+        yc = a * eta
+        zc = zt + b * zeta
+        r_in = max(math.sqrt(eta * eta + zeta * zeta) - rad, 0.0)
     ucs0 = 0.0
     ucs1 = 0.0
     wcs0 = 0.0
     wcs1 = 0.0
     for k in range(2):
-        qx_ = xt - sst * k
-        px_ = RBA[0, 0] * qx_ + RBA[0, 2] * zt + t0 - ox
-        py_ = RBA[1, 0] * qx_ + RBA[1, 2] * zt + t1 - oy
-        pz_ = RBA[2, 0] * qx_ + RBA[2, 2] * zt + t2 - oz
+        qx_ = xt - c * (rstar * rstar if k == 1 else r_in * r_in)
+        px_ = RBA[0, 0] * qx_ + RBA[0, 1] * yc + RBA[0, 2] * zc + t0 - ox
+        py_ = RBA[1, 0] * qx_ + RBA[1, 1] * yc + RBA[1, 2] * zc + t1 - oy
+        pz_ = RBA[2, 0] * qx_ + RBA[2, 1] * yc + RBA[2, 2] * zc + t2 - oz
         uu = e1x * px_ + e1y * py_ + e1z * pz_
         ww = e2x * px_ + e2y * py_ + e2z * pz_
         if k == 0:
@@ -254,8 +272,8 @@ def footprint_box(sa, gg, RBA, cs, rstar):
     a2u = e1x * RBA[0, 2] + e1y * RBA[1, 2] + e1z * RBA[2, 2]
     a1w = e2x * RBA[0, 1] + e2y * RBA[1, 1] + e2z * RBA[2, 1]
     a2w = e2x * RBA[0, 2] + e2y * RBA[1, 2] + e2z * RBA[2, 2]
-    hu = rstar * math.sqrt((a * a1u) ** 2 + (b * a2u) ** 2)
-    hw = rstar * math.sqrt((a * a1w) ** 2 + (b * a2w) ** 2)
+    hu = rad * math.sqrt((a * a1u) ** 2 + (b * a2u) ** 2)
+    hw = rad * math.sqrt((a * a1w) ** 2 + (b * a2w) ** 2)
     return grid_box(gg, min(ucs0, ucs1) - hu, max(ucs0, ucs1) + hu, min(wcs0, wcs1) - hw, max(wcs0, wcs1) + hw)
 
 
@@ -319,17 +337,17 @@ def coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table):
     cuw = cosa * suw
     cww = cosa * sww
     ec = 0.125 * (abs(cuu) * du * du + 2.0 * abs(cuw) * du * dw + abs(cww) * dw * dw)
+    pu = ne1 + cosa * su
+    pw = ne2 + cosa * sw
     if abs(depth) >= 0.5 * eps + ec:                 # the whole cell on one side of the plane
         cov = 1.0 if depth > 0.0 else 0.0
     else:
-        cov = curved_coverage(depth, ne1 + cosa * su, ne2 + cosa * sw, cuu, cuw, cww, du, dw)
+        cov = curved_coverage(depth, pu, pw, cuu, cuw, cww, du, dw)
     return cov, su, sw, suu, sww, dm, eps
 
 
 #: rows per cell in :func:`curved_coverage`
 COVERAGE_ROWS = 6
-
-
 @jit(inline="always")
 def covered_length(a2, b1, c0, h):
     """Length of {x ∈ [−h, h] : a2·x² + b1·x + c0 > 0}."""
