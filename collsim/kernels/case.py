@@ -135,9 +135,12 @@ def initial_state(sa, sb, cp, y):
 def grid_geometry(sa, sb, cp, gg):
     """Crush-history grid: columns along A's bulb axis at t = 0, in B's frame; returns (nu, nw).
 
-    Cell sizes: the bulb's width 2a·sqrt(L/c) and height 2b·sqrt(L/c) divided by
-    ``contact_elements``; extent: the bulb's section with a 20 % margin plus the sliding allowance
-    along e1 (the side's x direction projected on the grid plane) on both sides.
+    Cell sizes: CP_GRID_DU/DW, sized by the packing from the contact patch the case is expected to
+    develop (``collsim.pack.pack_paraboloid_grid``, ``pack_table_bow_case``); a row without them (0)
+    gets the bulb's width 2a·sqrt(L/c) and height 2b·sqrt(L/c) divided by ``contact_elements``.
+    Extent: the bulb's section with a 20 % margin plus the sliding allowance along e1 (the side's x
+    direction projected on the grid plane) on both sides (``pack_paraboloid_grid`` repeats it to cap
+    the cell count).
     """
     beta = cp[CP_ANGLE]
     table = sa[SH_BOW_SHAPE] == BOW_TABLE

@@ -37,8 +37,9 @@ Tractions on an element whose face point lies at depth δ with recorded depth D:
 - δ ≥ D (loading into virgin foam): normal traction σ_c along −n;
 - δ < D (unloading, elastic springback): σ_c·max(0, 1 − (D − δ)/springback), zero if
   springback = 0 (rigid–plastic);
-- times the element's coverage of the side plane, clamp(½ + δ/ε, 0, 1), ε the element's depth
-  range (anti-aliasing: the force is continuous as elements enter and leave the foam);
+- times the element's coverage of the side plane: the part of the element where the face's depth,
+  taken as its quadratic over the element, is positive (:func:`coverage`; the force is continuous as
+  elements enter and leave the foam);
 - Coulomb friction μ·σ opposite the relative sliding velocity in the element plane: on the
   crushing part of an element, the bulb's velocity relative to B's rigid hull (the crushed foam
   stays put); on the springing-back part, the velocity relative to the recovering material point,
@@ -305,8 +306,8 @@ def face_point(fr, uc, wc):
 
 @jit(inline="always")
 def coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table):
-    """Fraction of the element below the side plane, from its depth range over the cell and the cell-mean
-    depth of the curved face (second order).  G = (1, G_y, G_z) is the front's gradient, H (h_yy, h_yz,
+    """Fraction of the element below the side plane: the face's depth over the cell as its quadratic
+    (:func:`curved_coverage` where the cell straddles the plane).  G = (1, G_y, G_z) is the front's gradient, H (h_yy, h_yz,
     h_zz) its Hessian and gss = dᵀHd.  Returns (cov, s_u, s_w, s_uu, s_ww): the face's slope and
     curvature along the column per unit u and w, then the cell-mean depth and the depth range ε."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
