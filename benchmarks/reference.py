@@ -38,8 +38,6 @@ def rot(phi, theta, psi):
 
 GL_X, GL_W = np.polynomial.legendre.leggauss(16)
 
-
-
 ROWS = 6
 
 
@@ -76,16 +74,16 @@ def coverage(depth, pu, pw, cuu, cuw, cww, du, dw, eps):
     ry = np.sqrt(np.maximum(-2 * dmax * cuu / dets, 0.0))
     ell_in = ell & ((dmax <= 0) | ((np.abs(xs) + rx <= 0.5 * du) & (np.abs(ys) + ry <= 0.5 * dw)))
     ell_cov = np.where(dmax <= 0, 0.0, 2 * np.pi * np.maximum(dmax, 0.0) / np.sqrt(np.abs(dets)) / (du * dw))
-    along_w = np.abs(pw) * dw + 0.25 * np.abs(cww) * dw * dw > np.abs(pu) * du + 0.25 * np.abs(cuu) * du * du
-    tot_u = np.zeros_like(depth)
-    tot_w = np.zeros_like(depth)
+    # rows along the direction of larger variation: along w is along u with u and w exchanged
+    w = np.abs(pw) * dw + 0.25 * np.abs(cww) * dw * dw > np.abs(pu) * du + 0.25 * np.abs(cuu) * du * du
+    pa, pb, caa, cbb = np.where(w, pw, pu), np.where(w, pu, pw), np.where(w, cww, cuu), np.where(w, cuu, cww)
+    da, db = np.where(w, dw, du), np.where(w, du, dw)
+    tot = np.zeros_like(depth)
     for m in range(ROWS):
-        y = (m + 0.5) * (dw / ROWS) - 0.5 * dw
-        tot_u = tot_u + covered_length(0.5 * cuu, pu + cuw * y, depth + pw * y + 0.5 * cww * y * y, 0.5 * du)
-        x = (m + 0.5) * (du / ROWS) - 0.5 * du
-        tot_w = tot_w + covered_length(0.5 * cww, pw + cuw * x, depth + pu * x + 0.5 * cuu * x * x, 0.5 * dw)
-    rows = np.where(along_w, tot_w / (ROWS * dw), tot_u / (ROWS * du))
-    return np.where(whole, (depth > 0).astype(float), np.where(ell_in, ell_cov, rows))
+        y = (m + 0.5) * (db / ROWS) - 0.5 * db
+        tot = tot + covered_length(0.5 * caa, pa + cuw * y, depth + pb * y + 0.5 * cbb * y * y, 0.5 * da)
+    return np.where(whole, (depth > 0).astype(float), np.where(ell_in, ell_cov, tot / (ROWS * da)))
+
 
 class ReferenceCase:
     def __init__(self, scenario):

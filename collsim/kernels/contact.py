@@ -349,6 +349,8 @@ def coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table):
 
 #: rows per cell in :func:`curved_coverage`
 COVERAGE_ROWS = 6
+
+
 @jit(inline="always")
 def covered_length(a2, b1, c0, h):
     """Length of {x ∈ [−h, h] : a2·x² + b1·x + c0 > 0}."""
@@ -376,8 +378,8 @@ def covered_length(a2, b1, c0, h):
 @jit(inline="always")
 def curved_coverage(depth, pu, pw, cuu, cuw, cww, du, dw):
     """Fraction of a cell below the side plane, the face's depth over the cell taken as its quadratic
-    depth + p·x + ½ xᵀC x (x from the cell's centre): exact along u on COVERAGE_ROWS rows across w
-    (midpoint rule), and exact outright where the covered part is an ellipse inside the cell (the
+    depth + p·x + ½ xᵀC x (x from the cell's centre): exact along the direction in which the depth
+    varies more, on COVERAGE_ROWS rows across it (midpoint rule), and exact outright where the covered part is an ellipse inside the cell (the
     bulb's apex in a cell: its slope vanishes there, and rows would miss a patch smaller than a row)."""
     hu = 0.5 * du
     hw = 0.5 * dw
@@ -392,15 +394,11 @@ def curved_coverage(depth, pu, pw, cuu, cuw, cww, du, dw):
         ry = math.sqrt(-2.0 * dmax * cuu / det)
         if abs(xs) + rx <= hu and abs(ys) + ry <= hw:
             return 2.0 * math.pi * dmax / math.sqrt(det) / (du * dw)
-    tot = 0.0
     if abs(pw) * dw + 0.25 * abs(cww) * dw * dw > abs(pu) * du + 0.25 * abs(cuu) * du * du:
-        # exact along the direction in which the depth varies more
-        hr = du / COVERAGE_ROWS
-        for m in range(COVERAGE_ROWS):
-            x = (m + 0.5) * hr - hu
-            tot += covered_length(0.5 * cww, pw + cuw * x, depth + pu * x + 0.5 * cuu * x * x, hw)
-        return tot / (COVERAGE_ROWS * dw)
+        # exact along w: the same rows with u and w exchanged (C's cross term is symmetric)
+        pu, pw, cuu, cww, du, dw, hu, hw = pw, pu, cww, cuu, dw, du, hw, hu
     hr = dw / COVERAGE_ROWS
+    tot = 0.0
     for m in range(COVERAGE_ROWS):
         y = (m + 0.5) * hr - hw
         tot += covered_length(0.5 * cuu, pu + cuw * y, depth + pw * y + 0.5 * cww * y * y, hu)
