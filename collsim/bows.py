@@ -488,9 +488,17 @@ def glancing_angle(ship) -> float:
 
 
 # ----------------------------------------------------------------------------- packing
+def block_reduce(a: np.ndarray, size: int, reduce) -> np.ndarray:
+    """``reduce`` (np.minimum or np.maximum) of ``a`` over blocks of size × size, the last ones
+    partial: shape (⌈rows/size⌉, ⌈columns/size⌉)."""
+    rows = reduce.reduceat(a, np.arange(0, a.shape[0], size), axis=0)
+    return reduce.reduceat(rows, np.arange(0, a.shape[1], size), axis=1)
+
+
 def table_rows(tab: FrontTable) -> np.ndarray:
     """The flat float64 block the kernel reads (layout BT_*): header, cell coefficients, node F, node M,
-    the cells' lower bounds of F."""
+    the cells' lower bounds of F, then the blocks' bounds (least and largest node F of each node
+    block, least cell bound of each cell block) that let the kernel's scans skip whole blocks."""
     from .kernels import layout as L
 
     head = np.zeros(L.BT_HEAD)
@@ -498,4 +506,7 @@ def table_rows(tab: FrontTable) -> np.ndarray:
     head[L.BT_HY], head[L.BT_Z0], head[L.BT_HZ] = tab.hy, tab.z0, tab.hz
     head[L.BT_XREF] = tab.x_ref
     head[L.BT_SLOPE] = tab.slope_max
-    return np.concatenate([head, tab.coefficients.ravel(), tab.F.ravel(), tab.M.ravel(), tab.cell_min.ravel()])
+    blocks = [block_reduce(tab.F, L.BT_BLOCK, np.minimum), block_reduce(tab.F, L.BT_BLOCK, np.maximum),
+              block_reduce(tab.cell_min, L.BT_BLOCK, np.minimum)]
+    return np.concatenate([head, tab.coefficients.ravel(), tab.F.ravel(), tab.M.ravel(), tab.cell_min.ravel()]
+                          + [b.ravel() for b in blocks])

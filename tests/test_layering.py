@@ -66,3 +66,30 @@ def test_kernels_address_states_scratch_and_tables_by_named_slots_only():
                     and _literal(node.slice)):
                 bad.append(f"{path.name}:{node.lineno} {ast.unparse(node)}")
     assert not bad, bad
+
+
+def test_a_borrowed_array_is_the_array_itself_without_a_reference_count():
+    """``_jit.borrow`` (the column loop's arrays): reads and writes go to the array's own data, and the
+    array's reference count is the same after a call that borrowed it many times."""
+    import sys
+
+    import numpy as np
+
+    from collsim.kernels._jit import borrow, jit
+
+    @jit(cache=False)
+    def fill(a, n):
+        b = borrow(a)
+        acc = 0.0
+        for k in range(n):
+            c = borrow(b)
+            c[k % a.shape[0]] += 1.0
+            acc += c[0]
+        return acc
+
+    a = np.zeros(4)
+    before = sys.getrefcount(a)
+    fill(a, 10)
+    assert a.tolist() == [3.0, 3.0, 2.0, 2.0]
+    assert fill(a, 1) == 4.0
+    assert sys.getrefcount(a) == before

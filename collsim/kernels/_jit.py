@@ -10,12 +10,18 @@
 - ``error_model="numpy"``: division by zero gives inf/nan (caught as status ``non_finite``)
   instead of raising inside a kernel;
 - ``nogil=True``: kernels release the GIL (threads of a Dask worker can run them side by side).
+
+And :func:`borrow`, the one low-level tool of the kernels: a view of an array that does not count
+references, for the hot loops (see its docstring).
 """
 import hashlib
 import os
 from pathlib import Path
 
 import numba
+from numba import types
+from numba.extending import intrinsic
+from numba.np.arrayobj import make_array
 
 JIT_OPTIONS = dict(cache=True, nogil=True, fastmath=False, error_model="numpy", boundscheck=False)
 
@@ -53,3 +59,23 @@ def jit(fn=None, **overrides):
 
 
 prange = numba.prange
+
+
+@intrinsic
+def borrow(typingctx, arr):
+    """The same array without its reference count (a null meminfo), for a hot loop whose inlined
+    helpers take arrays: Numba counts a reference each time an array is bound to an inlined
+    function's parameter, with atomic increments and decrements that LLVM's pruning gives up on in
+    functions as large as the contact's column loop (they were 40–65 % of the kernel's time in
+    ``python -m benchmarks.family`` cases, measured with perf).  Valid only while the array it was
+    taken from is alive: take it of a function's own argument, use it inside that function, never
+    return or store it."""
+    if not isinstance(arr, types.Array):
+        return None
+
+    def codegen(context, builder, sig, args):
+        ary = make_array(arr)(context, builder, value=args[0])
+        ary.meminfo = context.get_constant_null(types.MemInfoPointer(types.voidptr))
+        return ary._getvalue()
+
+    return arr(arr), codegen

@@ -74,7 +74,7 @@ import math
 
 import numba
 
-from ._jit import jit
+from ._jit import borrow, jit
 from .complementary import mode_shape
 from .sides import (cell_half_extents, cumulative_pressure, depth_share, has_members, layer_p, layer_pressure, layer_volumes,
                     mean_pressure,
@@ -750,6 +750,7 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, cp, tabl
     combination, the homogeneous paraboloid's free of the others' work."""
     numba.literally(table)
     numba.literally(layered)
+    grid, bw, cs, cp = borrow(grid), borrow(bw), borrow(cs), borrow(cp)     # no reference counts per column
     Fx = Fy = Fz = Mx = My = Mz = 0.0
     fFx = fFy = fFz = fMx = fMy = fMz = 0.0
     cFx = cFy = cFz = cMx = cMy = cMz = 0.0

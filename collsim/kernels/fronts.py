@@ -18,7 +18,7 @@ Each function answers one question of the contact integrator (``collsim.kernels.
 import math
 
 from ._jit import jit
-from .layout import (BT_CELL, BT_HEAD, BT_HY, BT_HZ, BT_NY, BT_NZ, BT_SLOPE, BT_XREF, BT_Z0, CS_DOFF, CS_E1,
+from .layout import (BT_BLOCK, BT_CELL, BT_HEAD, BT_HY, BT_HZ, BT_NY, BT_NZ, BT_SLOPE, BT_XREF, BT_Z0, CS_DOFF, CS_E1,
                      CS_E2, CS_NA, CS_Q0, CS_QM, CS_T, GG_DU, GG_DW, GG_NU, GG_NW, GG_U0, GG_W0, GG_Z_DECK,
                      GG_Z_KEEL)
 
@@ -69,9 +69,8 @@ def table_eval(bw, o, Y, Z):
 @jit
 def table_size(bw, o):
     """Length of the bow's block at ``o``: header, cell coefficients, node F and M, cell bounds."""
-    ny = int(bw[o + BT_NY])
-    nz = int(bw[o + BT_NZ])
-    return BT_HEAD + (BT_CELL + 1) * (nz - 1) * (ny - 1) + 2 * ny * nz
+    nby, nbz, o_lo, _, cby, cbz, o_cb = _blocks(bw, o)
+    return o_cb + cby * cbz - o
 
 
 @jit(inline="always")
@@ -81,6 +80,18 @@ def _node_offsets(bw, o):
     nz = int(bw[o + BT_NZ])
     o_f = o + BT_HEAD + BT_CELL * (nz - 1) * (ny - 1)
     return ny, nz, o_f, o_f + ny * nz, o_f + 2 * ny * nz
+
+
+@jit(inline="always")
+def _blocks(bw, o):
+    """(node blocks along y, along z, offset of their least node F, of their largest, cell blocks
+    along y, along z, offset of their least cell bound): blocks of BT_BLOCK × BT_BLOCK, row-major."""
+    ny, nz, _, _, o_c = _node_offsets(bw, o)
+    nby = (ny + BT_BLOCK - 1) // BT_BLOCK
+    nbz = (nz + BT_BLOCK - 1) // BT_BLOCK
+    o_lo = o_c + (nz - 1) * (ny - 1)
+    return (nby, nbz, o_lo, o_lo + nby * nbz, (ny + BT_BLOCK - 2) // BT_BLOCK,
+            (nz + BT_BLOCK - 2) // BT_BLOCK, o_lo + 2 * nby * nbz)
 
 
 @jit(inline="always")
@@ -159,28 +170,73 @@ def edge_fraction(bw, o, Z, dZ):
     return 1.0 if z0 <= Z <= z1 else 0.0
 
 
+@jit(inline="always")
+def _node_block_bound(bw, o, b, nx, nyv, nzv):
+    """An upper bound of φ = n_x·(x_ref − F) + n_y·(±y) + n_z·z over the nodes of node block ``b``,
+    summed in the order the node scan sums φ (floating-point addition and products are monotone,
+    so no node of the block exceeds it, to the last bit); and the block's node ranges."""
+    ny, nz, _, _, _ = _node_offsets(bw, o)
+    nby, _, o_lo, o_hi, _, _, _ = _blocks(bw, o)
+    bi = b // nby
+    bj = b - bi * nby
+    i_lo, j_lo = bi * BT_BLOCK, bj * BT_BLOCK
+    i_hi, j_hi = min(i_lo + BT_BLOCK, nz), min(j_lo + BT_BLOCK, ny)
+    hy, z0, hz, xref = bw[o + BT_HY], bw[o + BT_Z0], bw[o + BT_HZ], bw[o + BT_XREF]
+    f = bw[o_lo + b] if nx >= 0.0 else bw[o_hi + b]
+    zt = max(nzv * (z0 + i_lo * hz), nzv * (z0 + (i_hi - 1) * hz))
+    bound = nx * (xref - f) + zt + abs(nyv) * ((j_hi - 1) * hy)
+    return bound, i_lo, i_hi, j_lo, j_hi
+
+
+@jit(inline="always")
+def _scan_node_block(bw, o, b, nx, nyv, nzv, best, key, by, bz):
+    """The node scan over block ``b``: the largest φ, ties to the node the full scan meets first
+    (row i, then j, then +y before −y: the smallest ``key``)."""
+    ny, _, o_f, _, _ = _node_offsets(bw, o)
+    hy, z0, hz, xref = bw[o + BT_HY], bw[o + BT_Z0], bw[o + BT_HZ], bw[o + BT_XREF]
+    _, i_lo, i_hi, j_lo, j_hi = _node_block_bound(bw, o, b, nx, nyv, nzv)
+    for i in range(i_lo, i_hi):
+        z = z0 + i * hz
+        for j in range(j_lo, j_hi):
+            y = j * hy
+            base = nx * (xref - bw[o_f + i * ny + j]) + nzv * z
+            for m in range(2):
+                sgn = 1.0 - 2.0 * m
+                ph = base + nyv * sgn * y
+                k = 2 * (i * ny + j) + m
+                if ph > best or (ph == best and k < key):
+                    best, key, by, bz = ph, k, sgn * y, z
+    return best, key, by, bz
+
+
+@jit(inline="always")
+def deepest_node(bw, o, nx, nyv, nzv):
+    """(φ, y, z) of the node deepest along (n_x, n_y, n_z), exactly the full scan's node: the block
+    of the largest bound is scanned first and sets the bar, then only the blocks whose bound reaches
+    it (a handful near the deepest point instead of every node)."""
+    nby, nbz, _, _, _, _, _ = _blocks(bw, o)
+    first = 0
+    top = -math.inf
+    for b in range(nby * nbz):
+        bound = _node_block_bound(bw, o, b, nx, nyv, nzv)[0]
+        if bound > top:
+            top, first = bound, b
+    best, key, by, bz = _scan_node_block(bw, o, first, nx, nyv, nzv, -math.inf, -1, 0.0, bw[o + BT_Z0])
+    for b in range(nby * nbz):
+        if b != first and _node_block_bound(bw, o, b, nx, nyv, nzv)[0] >= best:
+            best, key, by, bz = _scan_node_block(bw, o, b, nx, nyv, nzv, best, key, by, bz)
+    return best, by, bz
+
+
 @jit
 def table_deepest(bw, o, cs):
-    """The front point deepest along the side's inward normal n_A (A frame): the best node, then
-    Newton steps on φ(y, z) = n_x·(x_ref − F) + n_y·y + n_z·z (each at most a node spacing, kept
-    inside the domain).  Writes CS_QM; returns φ at that point."""
+    """The front point deepest along the side's inward normal n_A (A frame): the best node
+    (:func:`deepest_node`), then Newton steps on φ(y, z) = n_x·(x_ref − F) + n_y·y + n_z·z (each at
+    most a node spacing, kept inside the domain).  Writes CS_QM; returns φ at that point."""
     ny, nz, o_f, _, _ = _node_offsets(bw, o)
     hy, z0, hz, xref = bw[o + BT_HY], bw[o + BT_Z0], bw[o + BT_HZ], bw[o + BT_XREF]
     nx, nyv, nzv = cs[CS_NA], cs[CS_NA + 1], cs[CS_NA + 2]
-    best = -math.inf
-    by = 0.0
-    bz = z0
-    for i in range(nz):
-        z = z0 + i * hz
-        for j in range(ny):
-            y = j * hy
-            base = nx * (xref - bw[o_f + i * ny + j]) + nzv * z
-            for sgn in (1.0, -1.0):
-                ph = base + nyv * sgn * y
-                if ph > best:
-                    best = ph
-                    by = sgn * y
-                    bz = z
+    best, by, bz = deepest_node(bw, o, nx, nyv, nzv)
     y, z = by, bz
     step_max = max(hy, hz)
     for _ in range(4):
@@ -212,61 +268,93 @@ def table_deepest(bw, o, cs):
     return ph
 
 
+@jit(inline="always")
+def _cell_block(bw, o, b):
+    """Cell rows and columns (i_lo:i_hi, j_lo:j_hi) of cell block ``b``."""
+    ny, nz, _, _, _ = _node_offsets(bw, o)
+    cby = _blocks(bw, o)[4]
+    bi = b // cby
+    bj = b - bi * cby
+    i_lo, j_lo = bi * BT_BLOCK, bj * BT_BLOCK
+    return i_lo, min(i_lo + BT_BLOCK, nz - 1), j_lo, min(j_lo + BT_BLOCK, ny - 1)
+
+
+@jit(inline="always")
+def _cell_reach(fmin, za, zb, ya, yb, xref, nx, nyv, nzv, d_off, sgn):
+    """An upper bound of the depth into the side over the cells between heights za … zb and
+    y-distances ya … yb (one cell or a block of them) whose front is nowhere ahead of x_ref − fmin
+    (needs n_x >= 0): the larger of n_z·z at its two heights, of n_y·(±y) at its inner and outer
+    edges.  A block's bound, summed in the same order from terms no smaller than its cells' (the
+    node coordinates are monotone in their index, and so are the products), is no smaller than any
+    of theirs, to the last bit."""
+    top = nx * (xref - fmin) + max(nzv * za, nzv * zb) + d_off
+    return top + max(nyv * sgn * ya, nyv * sgn * yb)
+
+
 @jit
 def table_footprint(bw, o, gg, RBA, cs):
     """Columns (i0:i1, j0:j1) that can be in contact: the bounding box in the grid's (u, w) of the
     table cells that can reach into the side — the depth n_x·(x_ref − F) + n_y·y + n_z·z + d_off
-    bounded above by the cell's lower bound of F and its corners' linear part — widened by what the
-    front between the corners can add and a crush-grid cell, clipped to the grid.  Returns (i0, i1, j0, j1, grid_out,
-    overrun): overrun when a node beyond the described bow lies in the side between B's keel and
-    deck."""
+    bounded above by the cell's lower bound of F and its corners' linear part
+    (:func:`_cell_reach`; whole blocks of cells skipped by their own bound) — widened by what the
+    front between the corners can add and a crush-grid cell, clipped to the grid.  Returns (i0, i1,
+    j0, j1, grid_out, overrun): overrun when a node beyond the described bow lies in the side
+    between B's keel and deck."""
     ny, nz, o_f, o_m, o_c = _node_offsets(bw, o)
+    _, _, _, _, cby, cbz, o_cb = _blocks(bw, o)
     hy, z0, hz, xref = bw[o + BT_HY], bw[o + BT_Z0], bw[o + BT_HZ], bw[o + BT_XREF]
     nx, nyv, nzv = cs[CS_NA], cs[CS_NA + 1], cs[CS_NA + 2]
     d_off = cs[CS_DOFF]
-    q0x, q0y, q0z = cs[CS_Q0], cs[CS_Q0 + 1], cs[CS_Q0 + 2]
-    e1x, e1y, e1z = cs[CS_E1], cs[CS_E1 + 1], cs[CS_E1 + 2]
-    e2x, e2y, e2z = cs[CS_E2], cs[CS_E2 + 1], cs[CS_E2 + 2]
-    t2 = cs[CS_T + 2]
-    zk, zd = gg[GG_Z_KEEL], gg[GG_Z_DECK]
-    umin = wmin = math.inf
-    umax = wmax = -math.inf
-    overrun = False
-    lin_z = max(nzv * hz, 0.0)              # the larger of n_z·z at a cell's two heights, above the lower
-    for i in range(nz - 1):
-        z = z0 + i * hz
-        for j in range(ny - 1):
-            y = j * hy
-            fmin = bw[o_c + i * (ny - 1) + j]
-            top = nx * (xref - fmin) + nzv * z + lin_z + d_off
-            for sgn in (1.0, -1.0):
-                # n_y·y is largest at the cell's outer (sgn·n_y > 0) or inner edge
-                if top + max(nyv * sgn * y, nyv * sgn * (y + hy)) <= 0.0:
-                    continue
-                for ci in range(2):
-                    for cj in range(2):
-                        k = (i + ci) * ny + j + cj
-                        x = xref - bw[o_f + k]
-                        yy = sgn * (y + cj * hy)
-                        zz = z + ci * hz
-                        rx, ry, rz = x - q0x, yy - q0y, zz - q0z
-                        u = rx * e1x + ry * e1y + rz * e1z
-                        w = rx * e2x + ry * e2y + rz * e2z
-                        umin = min(umin, u)
-                        umax = max(umax, u)
-                        wmin = min(wmin, w)
-                        wmax = max(wmax, w)
-                        if bw[o_m + k] < 0.0 and nx * x + nyv * yy + nzv * zz + d_off > 0.0:
-                            pz = RBA[2, 0] * x + RBA[2, 1] * yy + RBA[2, 2] * zz + t2
-                            if zk <= pz <= zd:
-                                overrun = True
+    box = (math.inf, -math.inf, math.inf, -math.inf, False)
+    for b in range(cby * cbz):
+        i_lo, i_hi, j_lo, j_hi = _cell_block(bw, o, b)
+        for sgn in (1.0, -1.0):
+            if nx >= 0.0 and _cell_reach(bw[o_cb + b], z0 + i_lo * hz, z0 + i_hi * hz, j_lo * hy,
+                                         j_hi * hy, xref, nx, nyv, nzv, d_off, sgn) <= 0.0:
+                continue
+            for i in range(i_lo, i_hi):
+                za, zb = z0 + i * hz, z0 + (i + 1) * hz
+                for j in range(j_lo, j_hi):
+                    if _cell_reach(bw[o_c + i * (ny - 1) + j], za, zb, j * hy, (j + 1) * hy, xref, nx, nyv,
+                                   nzv, d_off, sgn) > 0.0:
+                        box = _cell_corners(bw, o, gg, RBA, cs, i, j, sgn, box)
+    umin, umax, wmin, wmax, overrun = box
     if umin > umax:
         return 0, 0, 0, 0, False, False
     # inside a cell the front lies up to slope·spacing behind its corners, which moves its (u, w) by
     # that times the grid vectors' x components (small: the relative rotation of the ships)
-    step = (abs(e1x) + abs(e2x)) * bw[o + BT_SLOPE] * max(hy, hz)
+    step = (abs(cs[CS_E1]) + abs(cs[CS_E2])) * bw[o + BT_SLOPE] * max(hy, hz)
     i0, i1, j0, j1, grid_out = grid_box(gg, umin - step, umax + step, wmin - step, wmax + step)
     return i0, i1, j0, j1, grid_out, overrun
+
+
+@jit(inline="always")
+def _cell_corners(bw, o, gg, RBA, cs, i, j, sgn, box):
+    """``box`` (u_min, u_max, w_min, w_max, overrun) widened by the four corners of cell (i, j) on the
+    sgn side: their (u, w) in the crush grid; overrun when a corner beyond the described bow lies in
+    the side between B's keel and deck."""
+    ny, _, o_f, o_m, _ = _node_offsets(bw, o)
+    hy, z0, hz, xref = bw[o + BT_HY], bw[o + BT_Z0], bw[o + BT_HZ], bw[o + BT_XREF]
+    nx, nyv, nzv = cs[CS_NA], cs[CS_NA + 1], cs[CS_NA + 2]
+    umin, umax, wmin, wmax, overrun = box
+    for ci in range(2):
+        for cj in range(2):
+            k = (i + ci) * ny + j + cj
+            x = xref - bw[o_f + k]
+            yy = sgn * (j * hy + cj * hy)
+            zz = z0 + i * hz + ci * hz
+            rx, ry, rz = x - cs[CS_Q0], yy - cs[CS_Q0 + 1], zz - cs[CS_Q0 + 2]
+            u = rx * cs[CS_E1] + ry * cs[CS_E1 + 1] + rz * cs[CS_E1 + 2]
+            w = rx * cs[CS_E2] + ry * cs[CS_E2 + 1] + rz * cs[CS_E2 + 2]
+            umin = min(umin, u)
+            umax = max(umax, u)
+            wmin = min(wmin, w)
+            wmax = max(wmax, w)
+            if bw[o_m + k] < 0.0 and nx * x + nyv * yy + nzv * zz + cs[CS_DOFF] > 0.0:
+                pz = RBA[2, 0] * x + RBA[2, 1] * yy + RBA[2, 2] * zz + cs[CS_T + 2]
+                if gg[GG_Z_KEEL] <= pz <= gg[GG_Z_DECK]:
+                    overrun = True
+    return umin, umax, wmin, wmax, overrun
 
 
 @jit(inline="always")

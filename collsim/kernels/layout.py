@@ -163,7 +163,11 @@ BOW_TABLE = 1               # a front table (collsim.bows) in the bow table from
 # one block per distinct table bow in the flat bow table: this header, then the bicubic
 # coefficients a[p, q] of each cell ((n_z − 1)·(n_y − 1)·16, cell (i, j) at 16·(i·(n_y − 1) + j)),
 # then the node values of F (n_z·n_y) and of the described margin M (n_z·n_y), row i = z_i, then a
-# lower bound of F over each cell ((n_z − 1)·(n_y − 1), in the coefficients' order)
+# lower bound of F over each cell ((n_z − 1)·(n_y − 1), in the coefficients' order), then the
+# bounds of blocks of BT_BLOCK × BT_BLOCK (the scans skip a block whose bound cannot matter): of the
+# node blocks (nodes i in [BT_BLOCK·I, BT_BLOCK·(I + 1)), ⌈n_z/BT_BLOCK⌉·⌈n_y/BT_BLOCK⌉ of them,
+# row-major) the least and then the largest node F, of the cell blocks (⌈(n_z − 1)/BT_BLOCK⌉·
+# ⌈(n_y − 1)/BT_BLOCK⌉) the least of their cells' lower bounds
 _s = _Slots()
 BT_NY = _s.take()           # nodes along y (y_j = j·h_y, y >= 0: the bow is mirror symmetric)
 BT_NZ = _s.take()           # nodes along z (z_i = z_0 + i·h_z, body frame)
@@ -174,6 +178,7 @@ BT_XREF = _s.take()         # body x of the foremost point; the front is x = x_r
 BT_SLOPE = _s.take()        # largest |∇F| over the nodes
 BT_HEAD = _s.n
 BT_CELL = 16                # coefficients per cell
+BT_BLOCK = 8                # nodes (cells) along each side of a block of the scans' bounds
 
 # ---------------------------------------------------------------- state-space memory blocks
 # one row per real block (1 or 2 states) of a fitted retardation function K_ij: input ν_j, output

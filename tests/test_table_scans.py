@@ -1,0 +1,149 @@
+"""The front table's two scans (``collsim.kernels.fronts``): the deepest node and the footprint skip
+whole blocks of nodes and cells by their bounds; they must give what the scan of every node and cell
+gives, to the last bit, whatever the side's orientation — checked against naive NumPy scans — and the
+footprint must hold every point of the front that is in the side (dense sampling of the patches)."""
+import copy
+import math
+
+import numpy as np
+import pytest
+
+import collsim
+from collsim.bows import front_table, table_rows
+from collsim.kernels import layout as L
+from collsim.kernels.fronts import deepest_node, table_footprint
+from collsim.model import scenario_from_dict
+from collsim.model.scenario import read_toml
+from helpers import SCENARIOS, paraboloid_waterlines
+
+STEM = SCENARIOS / "full_scale_cargo_ship_into_product_tanker.toml"
+
+
+def lines_plan_ship():
+    d = copy.deepcopy(read_toml(SCENARIOS / "model_scale_oblique_60.toml"))
+    d["striking"]["bow"] = paraboloid_waterlines(d["striking"]["bow"])
+    return scenario_from_dict(d).striking
+
+
+SHIPS = {"bulb_and_stem": lambda: collsim.load_scenario(STEM).striking, "lines_plan": lines_plan_ship}
+
+
+@pytest.fixture(scope="module", params=sorted(SHIPS))
+def table(request):
+    tab = front_table(SHIPS[request.param]())
+    return tab, table_rows(tab)
+
+
+def normals(rng, n, sign=1.0):
+    """Side normals in A's frame: mostly along x (the bow hits the side), tilted up to 60°."""
+    out = []
+    for _ in range(n):
+        v = np.array([sign * rng.uniform(0.5, 1.0), rng.uniform(-0.8, 0.8), rng.uniform(-0.5, 0.5)])
+        out.append(v / np.linalg.norm(v))
+    return out
+
+
+def naive_deepest(tab, n):
+    """Every node, both sides of the centre plane, in the kernel's order; ties to the first."""
+    y = np.arange(tab.ny) * tab.hy
+    z = tab.z0 + np.arange(tab.nz) * tab.hz
+    best, arg = -math.inf, None
+    base = n[0] * (tab.x_ref - tab.F) + n[2] * z[:, None]
+    for sgn in (1.0, -1.0):
+        ph = base + n[1] * sgn * y[None, :]
+        k = np.unravel_index(np.argmax(ph), ph.shape)
+        # the kernel meets (i, j, +) before (i, j, −): keep + on equal values at the same node or earlier
+        if ph[k] > best or (ph[k] == best and (k[0] * tab.ny + k[1]) < (arg[0] * tab.ny + arg[1])):
+            best, arg = ph[k], (k[0], k[1], sgn)
+    return best, arg[2] * y[arg[1]], z[arg[0]]
+
+
+def test_the_deepest_node_is_the_full_scans_to_the_last_bit(table):
+    tab, rows = table
+    rng = np.random.default_rng(7)
+    for sign in (1.0, -1.0):                     # a side facing the bow, and one behind it (no pruning bound)
+        for n in normals(rng, 40, sign):
+            got = deepest_node(rows, 0, n[0], n[1], n[2])
+            assert got == naive_deepest(tab, n)
+    # the symmetric normal: the two sides of the centre plane tie at every node (the + side is kept)
+    got = deepest_node(rows, 0, 1.0, 0.0, 0.0)
+    assert got == naive_deepest(tab, np.array([1.0, 0.0, 0.0]))
+    assert math.copysign(1.0, got[1]) == 1.0
+
+
+def frame(rng, tab, n):
+    """A contact scratch and grid for a side with normal n whose plane cuts the bow 2–95 % of the
+    table's depth behind its deepest node, the grid's vectors across n, no clipping."""
+    ph, _, _ = deepest_node(table_rows(tab), 0, *n)
+    span = float(tab.F.max() - tab.F.min())
+    cs = np.zeros(L.N_CS)
+    cs[L.CS_NA:L.CS_NA + 3] = n
+    cs[L.CS_DOFF] = -ph + rng.uniform(0.02, 0.95) * span
+    e1 = np.cross(n, [0.0, 0.0, 1.0])
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(n, e1)
+    cs[L.CS_E1:L.CS_E1 + 3], cs[L.CS_E2:L.CS_E2 + 3] = e1, e2
+    cs[L.CS_Q0:L.CS_Q0 + 3] = [tab.x_ref, 0.0, tab.z0]
+    cs[L.CS_T + 2] = rng.uniform(-2.0, 2.0)
+    gg = np.zeros(L.N_GRID)
+    gg[L.GG_DU] = gg[L.GG_DW] = 0.1
+    gg[L.GG_U0] = gg[L.GG_W0] = -100.0
+    gg[L.GG_NU] = gg[L.GG_NW] = 2000
+    gg[L.GG_Z_KEEL], gg[L.GG_Z_DECK] = tab.z0 + 0.3 * (tab.nz - 1) * tab.hz, tab.z0 + (tab.nz - 1) * tab.hz
+    return cs, gg
+
+
+def naive_footprint(tab, cs, gg, RBA):
+    """Every cell's bound (the kernel's formula), the passing cells' corners' (u, w), grid_box."""
+    n, d_off = cs[L.CS_NA:L.CS_NA + 3], cs[L.CS_DOFF]
+    q0, e1, e2 = cs[L.CS_Q0:L.CS_Q0 + 3], cs[L.CS_E1:L.CS_E1 + 3], cs[L.CS_E2:L.CS_E2 + 3]
+    y = np.arange(tab.ny) * tab.hy
+    z = tab.z0 + np.arange(tab.nz) * tab.hz
+    u, w, overrun = [], [], False
+    for i in range(tab.nz - 1):
+        for j in range(tab.ny - 1):
+            for sgn in (1.0, -1.0):
+                top = n[0] * (tab.x_ref - tab.cell_min[i, j]) + max(n[2] * z[i], n[2] * z[i + 1]) + d_off
+                if top + max(n[1] * sgn * y[j], n[1] * sgn * y[j + 1]) <= 0.0:
+                    continue
+                for ci in range(2):
+                    for cj in range(2):
+                        p = np.array([tab.x_ref - tab.F[i + ci, j + cj], sgn * y[j + cj], z[i + ci]])
+                        u.append((p - q0) @ e1)
+                        w.append((p - q0) @ e2)
+                        if tab.M[i + ci, j + cj] < 0.0 and n @ p + d_off > 0.0:
+                            pz = RBA[2] @ p + cs[L.CS_T + 2]
+                            overrun |= bool(gg[L.GG_Z_KEEL] <= pz <= gg[L.GG_Z_DECK])
+    if not u:
+        return (0, 0, 0, 0, False, False)
+    step = (abs(e1[0]) + abs(e2[0])) * tab.slope_max * max(tab.hy, tab.hz)
+    du, u0 = gg[L.GG_DU], gg[L.GG_U0]
+    return (math.floor((min(u) - step - u0) / du) - 1, math.ceil((max(u) + step - u0) / du) + 1,
+            math.floor((min(w) - step - u0) / du) - 1, math.ceil((max(w) + step - u0) / du) + 1, False, overrun)
+
+
+def test_the_footprint_is_the_full_scans_and_holds_every_point_in_the_side(table):
+    tab, rows = table
+    rng = np.random.default_rng(11)
+    c, s = math.cos(0.2), math.sin(0.2)
+    RBA = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+    t = np.linspace(0.0, 1.0, 5)
+    yy = (np.arange(tab.ny - 1)[:, None] + t[None, :]).ravel() * tab.hy
+    zz = tab.z0 + (np.arange(tab.nz - 1)[:, None] + t[None, :]).ravel() * tab.hz
+    Y, Z = np.meshgrid(np.concatenate([yy, -yy]), zz)
+    F = tab.evaluate(Y, Z)[0]
+    pts = np.stack([tab.x_ref - F, Y, Z], axis=-1)
+    overruns = 0
+    for n in normals(rng, 24):
+        cs, gg = frame(rng, tab, n)
+        box = tuple(table_footprint(rows, 0, gg, RBA, cs))
+        assert box == naive_footprint(tab, cs, gg, RBA)
+        overruns += box[5]
+        inside = pts @ n + cs[L.CS_DOFF] > 0.0
+        assert inside.any()
+        q = pts[inside] - cs[L.CS_Q0:L.CS_Q0 + 3]
+        iu = np.floor((q @ cs[L.CS_E1:L.CS_E1 + 3] - gg[L.GG_U0]) / gg[L.GG_DU])
+        iw = np.floor((q @ cs[L.CS_E2:L.CS_E2 + 3] - gg[L.GG_W0]) / gg[L.GG_DW])
+        assert box[0] <= iu.min() and iu.max() < box[1] and box[2] <= iw.min() and iw.max() < box[3]
+    if tab.M.min() < 0.0:                       # the bulb-and-stem table has undescribed nodes: overruns seen
+        assert 0 < overruns < 24
