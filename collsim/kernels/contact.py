@@ -434,14 +434,11 @@ def advancing_fraction(fr, su, sw, inx, iny, inz, gnorm, vn, vtx, vty, vtz, hyy,
 
 
 @jit(inline="always")
-def traction_parts(fr, cov, cov_load, el, adv, gap, suu, sww):
-    """The side's answer at one element, as fractions of σ_c (CP_SIGMA): the part that crushes (the
-    advancing part at the crushing front, at the coverage ``cov_load`` — a layered side's mean pressure
-    over the element / σ_c, a homogeneous side's ``cov``) and the part that springs back elastically,
-    cov·el·max(0, 1 − gap/springback) (``el``: the pressure of the layer the column was crushed to /
-    σ_c, 1 for a homogeneous side).  "At the front": depth >= recorded depth, or behind it by no more
-    than a cell whose centre has just passed the crest of the face (the depth deficit of a curved face
-    half a cell past its crest, ⅛·|δ''|·Δ²).  Returns (m_crush, m_el, front)."""
+def crater_state(fr, gap, suu, sww):
+    """(front, elastic) of an element ``gap`` behind its column's recorded depth.  "At the front":
+    depth >= recorded depth, or behind it by no more than a cell whose centre has just passed the
+    crest of the face (the depth deficit of a curved face half a cell past its crest, ⅛·|δ''|·Δ²);
+    elastic = max(0, 1 − gap/springback), the part of the springback still pressing."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
      gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
@@ -450,10 +447,19 @@ def traction_parts(fr, cov, cov_load, el, adv, gap, suu, sww):
     else:
         elastic = 0.0
     dcell = 0.125 * abs(cosa) * (abs(suu) * du * du + abs(sww) * dw * dw)
-    front = gap <= dcell
+    return gap <= dcell, elastic
+
+
+@jit(inline="always")
+def traction_parts(cov, cov_load, el, adv, front, elastic):
+    """The side's answer at one element, as fractions of σ_c (CP_SIGMA): the part that crushes (the
+    advancing part at the crushing front, at the coverage ``cov_load`` — a layered side's mean pressure
+    over the element / σ_c, a homogeneous side's ``cov``) and the part that springs back elastically,
+    cov·el·elastic (``el``: the pressure of the layer the column was crushed to / σ_c, 1 for a
+    homogeneous side; ``front`` and ``elastic``: :func:`crater_state`).  Returns (m_crush, m_el)."""
     if front:
-        return cov_load * adv, cov * el * (1.0 - adv) * elastic, True
-    return 0.0, cov * el * elastic, False
+        return cov_load * adv, cov * el * (1.0 - adv) * elastic
+    return 0.0, cov * el * elastic
 
 
 @jit(inline="always")
@@ -526,11 +532,11 @@ def front_point(fr, bw, uc, wc, table):
 def column_element(i, j, fr, bw, cp, table, layered):
     """The element of column (i, j): where the bow's front meets the column and how much of the cell
     lies below the side plane.  Returns (found, depth, cov, s, sq, qx, qy, qz − z_t, pz, s_u, s_w,
-    s_uu, s_ww, G_y, G_z, h_yy, h_yz, h_zz, dz_lo, dz_hi, cov_load, edge) (dz_lo, dz_hi, edge:
-    :func:`front_point`; cov_load: the crushing coverage, :func:`traction_parts`); ``found`` is False
-    without a face on the
-    described bow between keel and deck, and then cov is −1 if the front beyond the described bow is in
-    the side."""
+    s_uu, s_ww, G_y, G_z, h_yy, h_yz, h_zz, dz_lo, dz_hi, dm, ε, edge) (dz_lo, dz_hi, edge:
+    :func:`front_point`; dm, ε: the element's mean depth and depth range, :func:`coverage`; cov is
+    the covered fraction of the whole cell, a table's ``edge`` not applied); ``found`` is False
+    without a face on the described bow between keel and deck, and then cov is −1 if the front
+    beyond the described bow is in the side."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
      gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
@@ -546,29 +552,33 @@ def column_element(i, j, fr, bw, cp, table, layered):
             beyond = (found and margin < 0.0 and edge > 0.0 and z_keel <= pz <= z_deck
                       and depth_o + uc * ne1 + wc * ne2 + s * cosa > 0.0)
         return (False, 0.0, -1.0 if beyond else 0.0, s, sq, qx, qy, qzr, pz, 0.0, 0.0, 0.0, 0.0, Gy, Gz, hyy,
-                hyz, hzz, dz_lo, dz_hi, 0.0, 0.0)
+                hyz, hzz, dz_lo, dz_hi, 0.0, 0.0, 0.0)
     depth = depth_o + uc * ne1 + wc * ne2 + s * cosa
     cov, su, sw, suu, sww, dm, eps = coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table)
-    cov_load = cov
-    if layered:
-        p = mean_pressure(cp, bw, int(cp[CP_LAYERS]), dm, eps)
-        # the first layer's share of an element straddling the side plane by the curved coverage, as the
-        # homogeneous side's (mean_pressure spreads the depth linearly over the element)
-        if eps > 0.0:
-            cov_lin = min(max(0.5 + dm / eps, 0.0), 1.0)
-        else:
-            cov_lin = 1.0 if dm > 0.0 else 0.0
-        p += layer_p(cp, bw, 0) * (cov - cov_lin)
-        if has_members(cp):
-            share = depth_share(dm, eps, cp[CP_MEMBER_W])
-            if share > 0.0:
-                p += share * members_at(fr, cp, uc, wc, s, pz)
-        cov_load = p / sigma
-    if table and edge < 1.0:
-        cov *= edge
-        cov_load *= edge
-    return (True, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz, dz_lo, dz_hi, cov_load,
-            edge)
+    return (True, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz, dz_lo, dz_hi, dm,
+            eps, edge)
+
+
+@jit(inline="always")
+def crushing_coverage(fr, cp, bw, uc, wc, s, pz, cov, dm, eps, sigma, layered):
+    """The element's crushing coverage as a fraction of σ_c (:func:`traction_parts`): a homogeneous
+    side's covered fraction ``cov``; a layered side's mean pressure over the element's depth range
+    [dm − ε/2, dm + ε/2] / σ_c, the first layer's share of an element straddling the side plane by
+    the curved coverage as the homogeneous side's (mean_pressure spreads the depth linearly), a
+    double hull's webs and stringers added."""
+    if not layered:
+        return cov
+    p = mean_pressure(cp, bw, int(cp[CP_LAYERS]), dm, eps)
+    if eps > 0.0:
+        cov_lin = min(max(0.5 + dm / eps, 0.0), 1.0)
+    else:
+        cov_lin = 1.0 if dm > 0.0 else 0.0
+    p += layer_p(cp, bw, 0) * (cov - cov_lin)
+    if has_members(cp):
+        share = depth_share(dm, eps, cp[CP_MEMBER_W])
+        if share > 0.0:
+            p += share * members_at(fr, cp, uc, wc, s, pz)
+    return p / sigma
 
 
 @jit(inline="always")
@@ -584,15 +594,25 @@ def members_at(fr, cp, uc, wc, s, pz):
 
 
 @jit(inline="always")
-def element_load(i, j, fr, vreg, dold, depth, cov, cov_load, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy,
-                 hyz, hzz, bw, cp, table, layered):
-    """Tractions on a covered element whose column was crushed to ``dold`` before.  Returns (loaded,
-    crushing with damage, N·|S| share, the face point q (3), the element's force (3), its friction part
-    (3), its crushing part (3), the extents x_lo, x_hi, z_lo, z_hi (B frame) of its crushed part
-    (:func:`crushed_extent`), the crushing fraction, the face point's height above B's keel)."""
+def element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, edge, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz,
+                 hyy, hyz, hzz, bw, cp, table, layered):
+    """Tractions on a covered element whose column was crushed to ``dold`` before (an element deep in
+    its crater, neither at the front nor within the springback, has none: returned before any of the
+    work below).  Returns (loaded, crushing with damage, N·|S| share, the face point q (3), the
+    element's force (3), its friction part (3), its crushing part (3), the extents x_lo, x_hi, z_lo,
+    z_hi (B frame) of its crushed part (:func:`crushed_extent`), the crushing fraction, the face
+    point's height above B's keel)."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
      gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
+    front, elastic = crater_state(fr, dold - depth, suu, sww)
+    if not front and elastic == 0.0:
+        return NO_ELEMENT
+    cov_load = crushing_coverage(fr, cp, bw, u0 + (i + 0.5) * du, w0 + (j + 0.5) * dw, s, pz, cov, dm, eps, sigma,
+                                 layered)
+    if table and edge < 1.0:
+        cov *= edge
+        cov_load *= edge
     # unit normal and relative velocity of the bulb point
     gnorm = math.sqrt(1.0 + Gy * Gy + Gz * Gz)
     inx = 1.0 / gnorm
@@ -611,7 +631,7 @@ def element_load(i, j, fr, vreg, dold, depth, cov, cov_load, s, sq, qx, qy, qzr,
         if has_members(cp) and 0.0 < dold <= cp[CP_MEMBER_W]:
             p_el += members_at(fr, cp, u0 + (i + 0.5) * du, w0 + (j + 0.5) * dw, s, pz)
         el = p_el / sigma
-    m_crush, m_el, front = traction_parts(fr, cov, cov_load, el, adv, dold - depth, suu, sww)
+    m_crush, m_el = traction_parts(cov, cov_load, el, adv, front, elastic)
     m = m_crush + m_el
     if m <= 0.0:
         return NO_ELEMENT
@@ -761,7 +781,7 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, cp, tabl
     for i in range(i0, i1):
         for j in range(j0, j1):
             (found, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz,
-             hzz, dz_lo, dz_hi, cov_load, edge) = column_element(i, j, fr, bw, cp, table, layered)
+             hzz, dz_lo, dz_hi, dm, eps, edge) = column_element(i, j, fr, bw, cp, table, layered)
             if not found:
                 if table and cov < 0.0:
                     beyond += 1
@@ -787,8 +807,8 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, cp, tabl
                     zmin = min(zmin, zlo)
                     zmax = max(zmax, zhi)
             (loaded, damaged, dn, qx, qy, qz, fx, fy, fz, ftx, fty, ftz, cfx, cfy, cfz, xlo, xhi, zlo, zhi,
-             m_crush, pzk) = element_load(i, j, fr, vreg, dold, depth, cov, cov_load, s, sq, qx, qy, qzr, pz, su, sw,
-                                          suu, sww, Gy, Gz, hyy, hyz, hzz, bw, cp, table, layered)
+             m_crush, pzk) = element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, edge, s, sq, qx, qy, qzr, pz, su,
+                                          sw, suu, sww, Gy, Gz, hyy, hyz, hzz, bw, cp, table, layered)
             if not loaded:
                 continue
             nsum += dn
