@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from ._jit import jit
+from ._jit import borrow, jit
 from .complementary import (beam_energy, beam_rhs, max_wave_ratio, mode_shape, slosh_energies, slosh_rhs,
                             slosh_wrench)
 from .contact import VIRGIN, contact_eval, crushed_volume, friction_vreg
@@ -241,6 +241,12 @@ def collision_rhs(y, dydt, case, ws):
     case's packed inputs (sa, sb, cp, osc, ss), ``ws`` its work arrays (gg, grid, held, diag, Rs, cs, wk)."""
     sa, sb, cp, osc, ss = case
     gg, grid, held, diag, Rs, cs, wk = ws
+    # borrowed (``_jit.borrow``): no reference counts for the many slices and calls below
+    y, dydt, sa, sb, cp, osc, ss = borrow(y), borrow(dydt), borrow(sa), borrow(sb), borrow(cp), borrow(osc), borrow(ss)
+    gg, grid, held, diag, Rs, cs, wk = (borrow(gg), borrow(grid), borrow(held), borrow(diag), borrow(Rs), borrow(cs),
+                                        borrow(wk))
+    case = (sa, sb, cp, osc, ss)
+    ws = (gg, grid, held, diag, Rs, cs, wk)
     if cp[CP_STAGE_CONTACT] > 0.5:
         contact_eval(y, case, ws, False)
     ship_rotation(y, ST_A, Rs[R_A])
