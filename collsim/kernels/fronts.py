@@ -121,16 +121,17 @@ def table_inside(bw, o, Y, Z):
 @jit(inline="always")
 def face_point_table(bw, o, X0, Y0, Z0, da0, da1, da2):
     """Where the column q(s) = (x_ref + X0, Y0, Z0) + s·d meets the front (A frame, d = (da0, da1,
-    da2)): Newton on g(s) = X0 + s·d_x + F(Y0 + s·d_y, Z0 + s·d_z).  Returns (found, s, G·d, q_y,
-    q_z, F_y, F_z, F_yy, F_yz, F_zz, margin); not found without a root (the caller weighs the
+    da2)): Newton on g(s) = X0 + s·d_x + F(Y0 + s·d_y, Z0 + s·d_z) from s = 0 (two or three
+    evaluations of the patches: the column is nearly along x, its (y, z) moves little).  Returns
+    (found, s, G·d, q_y, q_z, F_y, F_z, F_yy, F_yz, F_zz, margin); not found without a root (the caller weighs the
     cells at the domain's edges, :func:`edge_fraction`) or with one beyond the table's width that
     lies ahead of x_ref (no hull is ahead of the bow's foremost point: a root of the extrapolated
     patches, met by columns far from the bow once the ships have turned)."""
     hy = bw[o + BT_HY]
-    tol = 1e-10 * (hy + bw[o + BT_HZ])
+    tol = 1e-8 * (hy + bw[o + BT_HZ])      # the step's size: the root is then known to its square
     F, Fy, Fz, Fyy, Fyz, Fzz = table_eval(bw, o, Y0, Z0)
-    s = -(X0 + F) / da0
-    gd = da0
+    gd = da0 + Fy * da1 + Fz * da2          # the first step from s = 0 with the front's slope there
+    s = -(X0 + F) / (gd if gd > 0.0 else da0)
     for _ in range(8):
         Y = Y0 + s * da1
         Z = Z0 + s * da2
