@@ -106,6 +106,33 @@ def flop_rate() -> float:
     return 16 * n / t
 
 
+def vector_flop_rate() -> float:
+    """Achievable vector (SIMD) double-precision flop rate of one core: the same multiply-adds over
+    an array that stays in the L1 cache, which LLVM vectorises across its elements with the widest
+    registers the machine has (eight chained multiply-adds per element loaded) [flop/s]."""
+    @numba.njit(fastmath=False)
+    def vec_loop(x, reps):
+        for _ in range(reps):
+            for i in range(x.shape[0]):
+                v = x[i]
+                v = v * 0.999999 + 1e-7
+                v = v * 0.999998 + 2e-7
+                v = v * 0.999997 + 3e-7
+                v = v * 0.999996 + 4e-7
+                v = v * 0.999995 + 5e-7
+                v = v * 0.999994 + 6e-7
+                v = v * 0.999993 + 7e-7
+                v = v * 0.999992 + 8e-7
+                x[i] = v
+        return x[0]
+
+    x = np.ones(1024)
+    vec_loop(x, 1)
+    reps = 20_000
+    t = median_time(lambda: vec_loop(x, reps), 3)
+    return 16 * x.shape[0] * reps / t
+
+
 #: floating-point operations per unit of work, counted from the kernel source (adds, multiplies,
 #: divisions and square roots count one each): a visited column up to its quadratic solve, an element
 #: that carries traction (normal, friction, coverage, advancing fraction, moments), one right-hand side
@@ -182,9 +209,11 @@ def main(argv=None) -> int:
     flops = (FLOP_COLUMN * out[:, L.OUT_COLUMNS].sum() + FLOP_ELEMENT * out[:, L.OUT_ACTIVE].sum()
              + 7 * FLOP_RHS * out[:, L.OUT_N_STEPS].sum()) / n
     rate = flop_rate()
+    vrate = vector_flop_rate()
     limit = flops / (rate * cores)
     res["limit"] = {"flop_per_case": flops, "flop_rate_per_core": rate, "limit_s_per_case_all_cores": limit,
-                    "measured_over_limit": (t_all / n) / limit,
+                    "measured_over_limit": (t_all / n) / limit, "vector_flop_rate_per_core": vrate,
+                    "measured_over_vector_limit": (t_all / n) / (flops / (vrate * cores)),
                     "columns_per_case": out[:, L.OUT_COLUMNS].mean(), "active_per_case": out[:, L.OUT_ACTIVE].mean(),
                     "steps_per_case": out[:, L.OUT_N_STEPS].mean()}
     lm = res["limit"]
@@ -192,6 +221,9 @@ def main(argv=None) -> int:
           f"{lm['active_per_case']:.0f} loaded elements → {flops / 1e6:.2f} Mflop; machine {rate / 1e9:.2f} Gflop/s "
           f"per core → limit {limit * 1e6:.0f} µs/case on {cores} cores; measured {t_all / n * 1e6:.0f} µs: "
           f"{lm['measured_over_limit']:.1f}× the limit (target <= 5×)")
+    print(f"vector (SIMD) peak {vrate / 1e9:.2f} Gflop/s per core ({vrate / rate:.1f}× the scalar): the kernel is "
+          f"{lm['measured_over_vector_limit']:.0f}× that limit — its per-column work branches on each column "
+          f"(found, covered, at the front) and is scalar")
 
     # --- scaling
     sizes = [16, 64, 256] if q else [16, 64, 256, 1024, 4096]
