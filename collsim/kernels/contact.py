@@ -61,12 +61,13 @@ Structure (one evaluation)::
                          girder's deflection there, the relative velocity field   → scratch CS_*
       immersed_radius    section radius r* where the bulb leaves the side plane (none: no contact)
       footprint_box      the columns that can be in contact
-      column_traction    per column: face_point (where the bulb's front meets the column),
-                         coverage, advancing_fraction, traction_parts, friction, accumulate
+      integrate_footprint  per column: face_point (where the bulb's front meets the column),
+                         coverage, crater_state (at the front, springing back, or neither: done),
+                         crushing_coverage, advancing_fraction, traction_parts, friction, accumulate
       write_contact      wrenches on both ships (held slots) and diagnostics (CD_*)
 
 A new bow shape replaces face_point and the deepest-point/immersed-radius closed forms; a side model
-gives traction_parts its crushing coverage (a layered side's mean pressure over the element,
+gives traction_parts its crushing coverage (crushing_coverage: a layered side's mean pressure over the element,
 ``collsim.kernels.sides``) and its springback pressure.
 """
 
