@@ -115,14 +115,8 @@ def vector_flop_rate() -> float:
         for _ in range(reps):
             for i in range(x.shape[0]):
                 v = x[i]
-                v = v * 0.999999 + 1e-7
-                v = v * 0.999998 + 2e-7
-                v = v * 0.999997 + 3e-7
-                v = v * 0.999996 + 4e-7
-                v = v * 0.999995 + 5e-7
-                v = v * 0.999994 + 6e-7
-                v = v * 0.999993 + 7e-7
-                v = v * 0.999992 + 8e-7
+                for k in range(1, 9):                 # unrolled by LLVM: eight multiply-adds per element
+                    v = v * (1.0 - 1e-6 * k) + 1e-7 * k
                 x[i] = v
         return x[0]
 
