@@ -316,7 +316,9 @@ def coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table):
      gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
     su = -(e10 + Gy * e11 + Gz * e12) / sq
     sw = -(e20 + Gy * e21 + Gz * e22) / sq
-    eps = abs(ne1 + cosa * su) * du + abs(ne2 + cosa * sw) * dw
+    pu = ne1 + cosa * su                             # the depth's slope over the cell per unit u, w
+    pw = ne2 + cosa * sw
+    eps = abs(pu) * du + abs(pw) * dw
     # curvature of the face along u and w: s_uu = −(g_uu + 2 g_us s_u + g_ss s_u²)/g_s
     guu = hyy * e11 * e11 + hzz * e12 * e12
     gww = hyy * e21 * e21 + hzz * e22 * e22
@@ -339,8 +341,6 @@ def coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table):
     cuw = cosa * suw
     cww = cosa * sww
     ec = 0.125 * (abs(cuu) * du * du + 2.0 * abs(cuw) * du * dw + abs(cww) * dw * dw)
-    pu = ne1 + cosa * su
-    pw = ne2 + cosa * sw
     if abs(depth) >= 0.5 * eps + ec:                 # the whole cell on one side of the plane
         cov = 1.0 if depth > 0.0 else 0.0
     else:
@@ -609,8 +609,9 @@ def element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, edge, s, sq, qx, qy,
     front, elastic = crater_state(fr, dold - depth, suu, sww)
     if not front and elastic == 0.0:
         return NO_ELEMENT
-    cov_load = crushing_coverage(fr, cp, bw, u0 + (i + 0.5) * du, w0 + (j + 0.5) * dw, s, pz, cov, dm, eps, sigma,
-                                 layered)
+    uc = u0 + (i + 0.5) * du                          # the column's centre in the grid
+    wc = w0 + (j + 0.5) * dw
+    cov_load = crushing_coverage(fr, cp, bw, uc, wc, s, pz, cov, dm, eps, sigma, layered)
     if table and edge < 1.0:
         cov *= edge
         cov_load *= edge
@@ -630,7 +631,7 @@ def element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, edge, s, sq, qx, qy,
     if layered:
         p_el = layer_pressure(cp, bw, int(cp[CP_LAYERS]), dold)
         if has_members(cp) and 0.0 < dold <= cp[CP_MEMBER_W]:
-            p_el += members_at(fr, cp, u0 + (i + 0.5) * du, w0 + (j + 0.5) * dw, s, pz)
+            p_el += members_at(fr, cp, uc, wc, s, pz)
         el = p_el / sigma
     m_crush, m_el = traction_parts(cov, cov_load, el, adv, front, elastic)
     m = m_crush + m_el
@@ -646,7 +647,7 @@ def element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, edge, s, sq, qx, qy,
     xlo = zlo = math.inf
     xhi = zhi = -math.inf
     if damaged:
-        px = gox + (u0 + (i + 0.5) * du) * ge1x + (w0 + (j + 0.5) * dw) * ge2x + s * gd0x + lcg_b
+        px = gox + uc * ge1x + wc * ge2x + s * gd0x + lcg_b
         xlo, xhi, zlo, zhi = crushed_extent(depth, ne1 + cosa * su, ne2 + cosa * sw, 0.5 * du, 0.5 * dw, px,
                                             pz + kg_b, ge1x + su * gd0x, ge2x + sw * gd0x, ge1z + su * gd0z,
                                             ge2z + sw * gd0z)

@@ -69,7 +69,7 @@ def table_eval(bw, o, Y, Z):
 @jit
 def table_size(bw, o):
     """Length of the bow's block at ``o``: header, cell coefficients, node F and M, cell bounds."""
-    nby, nbz, o_lo, _, cby, cbz, o_cb = _blocks(bw, o)
+    _, _, _, _, cby, cbz, o_cb = _blocks(bw, o)
     return o_cb + cby * cbz - o
 
 
@@ -172,21 +172,27 @@ def edge_fraction(bw, o, Z, dZ):
 
 
 @jit(inline="always")
-def _node_block_bound(bw, o, b, nx, nyv, nzv):
-    """An upper bound of φ = n_x·(x_ref − F) + n_y·(±y) + n_z·z over the nodes of node block ``b``,
-    summed in the order the node scan sums φ (floating-point addition and products are monotone,
-    so no node of the block exceeds it, to the last bit); and the block's node ranges."""
+def _node_block(bw, o, b):
+    """Node rows and columns (i_lo:i_hi, j_lo:j_hi) of node block ``b``."""
     ny, nz, _, _, _ = _node_offsets(bw, o)
-    nby, _, o_lo, o_hi, _, _, _ = _blocks(bw, o)
+    nby = _blocks(bw, o)[0]
     bi = b // nby
     bj = b - bi * nby
     i_lo, j_lo = bi * BT_BLOCK, bj * BT_BLOCK
-    i_hi, j_hi = min(i_lo + BT_BLOCK, nz), min(j_lo + BT_BLOCK, ny)
+    return i_lo, min(i_lo + BT_BLOCK, nz), j_lo, min(j_lo + BT_BLOCK, ny)
+
+
+@jit(inline="always")
+def _node_block_bound(bw, o, b, nx, nyv, nzv):
+    """An upper bound of φ = n_x·(x_ref − F) + n_y·(±y) + n_z·z over the nodes of node block ``b``,
+    summed in the order the node scan sums φ (floating-point addition and products are monotone,
+    so no node of the block exceeds it, to the last bit)."""
+    _, _, o_lo, o_hi, _, _, _ = _blocks(bw, o)
+    i_lo, i_hi, _, j_hi = _node_block(bw, o, b)
     hy, z0, hz, xref = bw[o + BT_HY], bw[o + BT_Z0], bw[o + BT_HZ], bw[o + BT_XREF]
     f = bw[o_lo + b] if nx >= 0.0 else bw[o_hi + b]
     zt = max(nzv * (z0 + i_lo * hz), nzv * (z0 + (i_hi - 1) * hz))
-    bound = nx * (xref - f) + zt + abs(nyv) * ((j_hi - 1) * hy)
-    return bound, i_lo, i_hi, j_lo, j_hi
+    return nx * (xref - f) + zt + abs(nyv) * ((j_hi - 1) * hy)
 
 
 @jit(inline="always")
@@ -195,7 +201,7 @@ def _scan_node_block(bw, o, b, nx, nyv, nzv, best, key, by, bz):
     (row i, then j, then +y before −y: the smallest ``key``)."""
     ny, _, o_f, _, _ = _node_offsets(bw, o)
     hy, z0, hz, xref = bw[o + BT_HY], bw[o + BT_Z0], bw[o + BT_HZ], bw[o + BT_XREF]
-    _, i_lo, i_hi, j_lo, j_hi = _node_block_bound(bw, o, b, nx, nyv, nzv)
+    i_lo, i_hi, j_lo, j_hi = _node_block(bw, o, b)
     for i in range(i_lo, i_hi):
         z = z0 + i * hz
         for j in range(j_lo, j_hi):
@@ -219,12 +225,12 @@ def deepest_node(bw, o, nx, nyv, nzv):
     first = 0
     top = -math.inf
     for b in range(nby * nbz):
-        bound = _node_block_bound(bw, o, b, nx, nyv, nzv)[0]
+        bound = _node_block_bound(bw, o, b, nx, nyv, nzv)
         if bound > top:
             top, first = bound, b
     best, key, by, bz = _scan_node_block(bw, o, first, nx, nyv, nzv, -math.inf, -1, 0.0, bw[o + BT_Z0])
     for b in range(nby * nbz):
-        if b != first and _node_block_bound(bw, o, b, nx, nyv, nzv)[0] >= best:
+        if b != first and _node_block_bound(bw, o, b, nx, nyv, nzv) >= best:
             best, key, by, bz = _scan_node_block(bw, o, b, nx, nyv, nzv, best, key, by, bz)
     return best, by, bz
 
@@ -301,7 +307,7 @@ def table_footprint(bw, o, gg, RBA, cs):
     front between the corners can add and a crush-grid cell, clipped to the grid.  Returns (i0, i1,
     j0, j1, grid_out, overrun): overrun when a node beyond the described bow lies in the side
     between B's keel and deck."""
-    ny, nz, o_f, o_m, o_c = _node_offsets(bw, o)
+    ny, _, _, _, o_c = _node_offsets(bw, o)
     _, _, _, _, cby, cbz, o_cb = _blocks(bw, o)
     hy, z0, hz, xref = bw[o + BT_HY], bw[o + BT_Z0], bw[o + BT_HZ], bw[o + BT_XREF]
     nx, nyv, nzv = cs[CS_NA], cs[CS_NA + 1], cs[CS_NA + 2]
