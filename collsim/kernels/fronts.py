@@ -172,14 +172,20 @@ def edge_fraction(bw, o, Z, dZ):
 
 
 @jit(inline="always")
+def _block_range(b, per_row, rows, cols):
+    """Rows and columns (i_lo:i_hi, j_lo:j_hi) of block ``b`` of a row-major tiling of rows × cols
+    (nodes or cells) by BT_BLOCK × BT_BLOCK, ``per_row`` blocks to a row."""
+    bi = b // per_row
+    bj = b - bi * per_row
+    i_lo, j_lo = bi * BT_BLOCK, bj * BT_BLOCK
+    return i_lo, min(i_lo + BT_BLOCK, rows), j_lo, min(j_lo + BT_BLOCK, cols)
+
+
+@jit(inline="always")
 def _node_block(bw, o, b):
     """Node rows and columns (i_lo:i_hi, j_lo:j_hi) of node block ``b``."""
     ny, nz, _, _, _ = _node_offsets(bw, o)
-    nby = _blocks(bw, o)[0]
-    bi = b // nby
-    bj = b - bi * nby
-    i_lo, j_lo = bi * BT_BLOCK, bj * BT_BLOCK
-    return i_lo, min(i_lo + BT_BLOCK, nz), j_lo, min(j_lo + BT_BLOCK, ny)
+    return _block_range(b, _blocks(bw, o)[0], nz, ny)
 
 
 @jit(inline="always")
@@ -279,11 +285,7 @@ def table_deepest(bw, o, cs):
 def _cell_block(bw, o, b):
     """Cell rows and columns (i_lo:i_hi, j_lo:j_hi) of cell block ``b``."""
     ny, nz, _, _, _ = _node_offsets(bw, o)
-    cby = _blocks(bw, o)[4]
-    bi = b // cby
-    bj = b - bi * cby
-    i_lo, j_lo = bi * BT_BLOCK, bj * BT_BLOCK
-    return i_lo, min(i_lo + BT_BLOCK, nz - 1), j_lo, min(j_lo + BT_BLOCK, ny - 1)
+    return _block_range(b, _blocks(bw, o)[4], nz - 1, ny - 1)
 
 
 @jit(inline="always")
