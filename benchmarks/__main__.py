@@ -83,6 +83,43 @@ def kernel_time(scns, threads, repeats):
     return t
 
 
+#: the family's cheapest member per case (benchmarks.family: full-scale inland tankers, about 1 ms a case
+#: on 2 cores): the sweep overhead's target is set on it
+CHEAPEST = ROOT / "scenarios" / "full_scale_inland_tanker.toml"
+
+
+def sweep_overhead(base: Path, ncase: int, cores: int, reps: int, folder: Path) -> dict:
+    """End-to-end sweep (plan, validation, packing, kernel, Parquet parts and manifest) against the
+    kernel alone on the same packed cases, over the collision angle 70…110°. The two are timed
+    alternately and the fastest of each is kept: on a shared machine the minimum is the reading
+    least disturbed by other work, and alternating keeps a slow spell from favouring either."""
+    folder.mkdir(parents=True)
+    path = folder / "sweep.toml"
+    path.write_text(f'format = 1\nbase = "{base}"\n[sweep]\nmethod = "grid"\nchunk_size = {ncase // 4}\n'
+                    f'[sweep.parameters]\n"collision.angle" = {{ start = 70.0, stop = 110.0, num = {ncase} }}\n')
+    sw = collsim.load_sweep(path)
+    from collsim.design import plan
+
+    p = pack_batch(plan(sw).scenarios)
+    old = numba.get_num_threads()
+    numba.set_num_threads(cores)
+    try:
+        run_chunk(*p.kernel_args(0, 1))
+        args = p.kernel_args()
+        kernel, whole = [], []
+        for r in range(reps):
+            t = time.perf_counter()
+            run_chunk(*args)
+            kernel.append(time.perf_counter() - t)
+            t = time.perf_counter()
+            collsim.sweep(sw, folder / f"out{r}", progress=False)
+            whole.append(time.perf_counter() - t)
+    finally:
+        numba.set_num_threads(old)
+    return {"cases": ncase, "scenario": base.name, "kernel_s": min(kernel), "sweep_s": min(whole),
+            "io_overhead": min(whole) / min(kernel) - 1}
+
+
 def flop_rate() -> float:
     """Achievable scalar double-precision flop rate of one core (a compiled loop of independent
     multiply-adds, the kernel's kind of arithmetic) [flop/s]."""
@@ -278,33 +315,22 @@ def main(argv=None) -> int:
                                     "columns_per_step": cols}
         print(f"{label:40}{nsh / tm:10.1f}{tm * cores / steps * 1e6:10.1f}{cols:14.0f}")
 
-    # --- sweep end-to-end vs kernel only
+    # --- sweep end-to-end vs kernel only: the default case and the family's cheapest member per case
     ncase = 256 if q else 2048
     with tempfile.TemporaryDirectory() as tmp:
-        sweep = Path(tmp) / "sweep.toml"
-        sweep.write_text(f'format = 1\nbase = "{BASE}"\n[sweep]\nmethod = "grid"\nchunk_size = {ncase // 4}\n'
-                         f'[sweep.parameters]\n"collision.angle" = {{ start = 50.0, stop = 70.0, num = {ncase} }}\n')
-        sw = collsim.load_sweep(sweep)
-        from collsim.design import plan
-
-        scns = plan(sw).scenarios
-        t_kernel = kernel_time(scns, cores, reps)
-        runs = []
-        for r in range(reps):
-            t = time.perf_counter()
-            collsim.sweep(sw, Path(tmp) / f"out{r}", progress=False)
-            runs.append(time.perf_counter() - t)
-        t_sweep = statistics.median(runs)
+        res["sweep"] = sweep_overhead(BASE, ncase, cores, reps, Path(tmp) / "default")
+        res["sweep_cheapest"] = sweep_overhead(CHEAPEST, ncase, cores, reps, Path(tmp) / "cheapest")
+        sw = collsim.load_sweep(Path(tmp) / "default" / "sweep.toml")
         t0 = time.perf_counter()
         collsim.sweep(sw, Path(tmp) / "dask", executor="dask", workers=2, progress=False)
         t_dask = time.perf_counter() - t0
-        same = collsim.read_results(Path(tmp) / "dask").equals(collsim.read_results(Path(tmp) / "out0"))
-    res["sweep"] = {"cases": ncase, "kernel_s": t_kernel, "sweep_s": t_sweep, "io_overhead": t_sweep / t_kernel - 1,
-                    "dask_local_2_workers_s": t_dask, "dask_same_dataset": bool(same)}
-    sw_ = res["sweep"]
-    print(f"\nsweep of {ncase} cases: kernel only {t_kernel:.3f} s, end-to-end with validation, packing and Parquet "
-          f"{t_sweep:.3f} s: overhead {100 * sw_['io_overhead']:.0f} % (target < 10 %)")
-    print(f"Dask, local cluster of 2 workers (start-up included): {t_dask:.2f} s vs local {t_sweep:.2f} s; "
+        same = collsim.read_results(Path(tmp) / "dask").equals(collsim.read_results(Path(tmp) / "default" / "out0"))
+    res["sweep"].update({"dask_local_2_workers_s": t_dask, "dask_same_dataset": bool(same)})
+    print()
+    for label, sw_ in (("default case", res["sweep"]), (f"cheapest member ({CHEAPEST.stem})", res["sweep_cheapest"])):
+        print(f"sweep of {ncase} cases, {label}: kernel only {sw_['kernel_s']:.3f} s, end-to-end with validation, "
+              f"packing and Parquet {sw_['sweep_s']:.3f} s: overhead {100 * sw_['io_overhead']:.1f} % (target < 10 %)")
+    print(f"Dask, local cluster of 2 workers (start-up included): {t_dask:.2f} s vs local {res['sweep']['sweep_s']:.2f} s; "
           f"same dataset: {same}")
 
     # --- convergence

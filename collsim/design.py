@@ -40,7 +40,7 @@ from .checks import check_scenario
 from .errors import ScenarioError, grouped_failures
 from .expressions import Expression, ExpressionError, evaluation_order, parse
 from .model import Scenario, scenario_from_dict
-from .model.scenario import FORMAT_VERSION, Scenario as _Scenario, apply_overrides, read_toml
+from .model.scenario import FORMAT_VERSION, Scenario as _Scenario, apply_overrides, read_toml, scenario_builder
 from .model.ship import Ship, Tank
 
 METHODS = ("grid", "monte_carlo", "lhs")
@@ -529,10 +529,11 @@ def plan(sweep: Sweep, max_examples: int = 3, start: int = 0, stop: int | None =
     scenarios, hashes = [], []
     failures: dict[tuple, list] = {}
     checked: set[tuple] = set()
+    build = scenario_builder()          # the cases share the base's unchanged tables: each is built once
     for i, row in enumerate(design.itertuples(index=False)):
         over = {k: int(round(v)) if integer[k] else float(v) for k, v in zip(keys, row) if not k.startswith(VARIABLE)}
         try:
-            scn = scenario_from_dict(apply_overrides(sweep.base, over))
+            scn = build(apply_overrides(sweep.base, over))
             sol = scn.solver
             ident = (id(scn.striking), id(scn.struck), id(scn.environment), scn.time_step, sol.radiation,
                      sol.sloshing, sol.hull_bending)

@@ -358,6 +358,7 @@ def pack_batch(scenarios, labels=None) -> Packed:
     ia, ib, cases = [], [], []
 
     keys: dict[tuple, str] = {}
+    stepped: set[tuple[int, float]] = set()
 
     def ship_row(ship, scn):
         nonlocal n_osc
@@ -390,7 +391,9 @@ def pack_batch(scenarios, labels=None) -> Packed:
             index[k] = len(rows)
             rows.append(row)
         i = index[k]
-        check_time_step(ship, rows[i], oscs[i], scn)
+        if (i, scn.time_step) not in stepped:     # the cases of a sweep mostly share their ships and step
+            check_time_step(ship, rows[i], oscs[i], scn)
+            stepped.add((i, scn.time_step))
         return i
 
     failures: dict[tuple, list] = {}

@@ -436,11 +436,12 @@ def _run_streaming(sweep: Sweep, out_dir: Path, cs: int, executor: str, resume: 
     try:
         if executor == "dask" and pending:
             _stream_dask(out_dir, pending, packed_chunk, done, workers, scheduler, bar, m["sweep_hash"])
+        def run(chunk):
+            pl, packed = packed_chunk(chunk)
+            return (pl, *run_chunk(*packed.kernel_args(), on_progress=bar.update))
+
         with _kernel_threads(threads):
-            for chunk in pending if executor != "dask" else ():
-                pl, packed = packed_chunk(chunk)
-                out, status, path = run_chunk(*packed.kernel_args(), on_progress=bar.update)
-                done(chunk, pl, out, status, path)
+            _pipelined(pending if executor != "dask" else (), run, done)
     finally:
         write_manifest(m, out_dir)
         bar.close()
@@ -561,11 +562,29 @@ def _pack(pl: Plan):
     return pack_batch(pl.scenarios, labels=pl.cases.set_index("case_id")[swept])
 
 
+def _pipelined(chunks, run, write):
+    """``write(chunk, *run(chunk))`` for each chunk, a chunk's write (its decoupled estimates and Parquet
+    parts) done by a writer thread while ``run`` computes the next one — the kernel releases the GIL.
+    At most one write is in flight, a write's error is raised before the next chunk's is started, and
+    an interruption (an exception in ``run``) still waits for the write under way, which is atomic."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(max_workers=1, thread_name_prefix="collsim-writer") as writer:
+        pending = None
+        for chunk in chunks:
+            result = run(chunk)
+            if pending is not None:
+                pending.result()
+            pending = writer.submit(write, chunk, *result)
+        if pending is not None:
+            pending.result()
+
+
 def _run_local(out_dir, pl, sweep, m, pending, packed, threads, bar):
     with _kernel_threads(threads):
-        for chunk in pending:
-            out, status, path = run_chunk(*packed.kernel_args(chunk["start"], chunk["stop"]), on_progress=bar.update)
-            _write_chunk(out_dir, pl, sweep, m, chunk, out, status, path)
+        _pipelined(pending,
+                   lambda chunk: run_chunk(*packed.kernel_args(chunk["start"], chunk["stop"]), on_progress=bar.update),
+                   lambda chunk, out, status, path: _write_chunk(out_dir, pl, sweep, m, chunk, out, status, path))
 
 
 #: how long to wait for a Dask scheduler given with --scheduler [s]

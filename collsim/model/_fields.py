@@ -65,6 +65,27 @@ def keyfield(name: str):
     return dataclasses.field(default=name, compare=False, repr=False, metadata=dict(kind="key"))
 
 
+def cachefield():
+    """A frozen object's memo of its derived values (a dict filled on first use): like the key path it
+    is no key of the file (kind "key": outside the checks, the mapping, equality and hashing)."""
+    return dataclasses.field(default_factory=dict, init=False, compare=False, repr=False, metadata=dict(kind="key"))
+
+
+def derived(fn):
+    """A read-only property computed once per object and memoised in its ``derived_values`` field (a
+    frozen, slotted model object has no ``__dict__`` for ``functools.cached_property``)."""
+    name = fn.__name__
+
+    def get(self):
+        memo = self.derived_values
+        if name not in memo:
+            memo[name] = fn(self)
+        return memo[name]
+    get.__doc__ = fn.__doc__
+    get.__name__ = name
+    return property(get)
+
+
 def _allowed(md) -> str:
     if md.get("kind") in ("nested", "key", None):
         return ""
@@ -91,14 +112,38 @@ def join(key: str, name: str) -> str:
     return f"{key}.{name}" if key else name
 
 
+_CHECKED: dict[type, tuple] = {}
+_KEYED: dict[type, dict] = {}
+
+
+def _checked_fields(cls) -> tuple:
+    """The fields ``check`` checks, per class (``dataclasses.fields`` is not free, and a sweep checks
+    every case)."""
+    out = _CHECKED.get(cls)
+    if out is None:
+        out = _CHECKED[cls] = tuple(f for f in dataclasses.fields(cls)
+                                    if f.metadata.get("kind") not in (None, "key", "nested"))
+    return out
+
+
+def _key_fields(cls) -> dict:
+    """name -> field of the keys a table of ``cls`` may hold, per class."""
+    out = _KEYED.get(cls)
+    if out is None:
+        out = _KEYED[cls] = {f.name: f for f in dataclasses.fields(cls) if f.metadata.get("kind") != "key"}
+    return out
+
+
 def check(obj) -> None:
     """Type-, finiteness- and rule-check every declared field of a model object."""
-    for f in dataclasses.fields(obj):
+    for f in _checked_fields(type(obj)):
         md = f.metadata
         kind = md.get("kind")
-        if kind in (None, "key", "nested"):
-            continue
         v = getattr(obj, f.name)
+        if kind is float and type(v) is float and math.isfinite(v):     # the common case, checked fast
+            r = md.get("rule")
+            if r is None or r(v):
+                continue
         key = join(obj.key, f.name)
         if v is None and md.get("optional"):
             continue
@@ -157,13 +202,16 @@ def from_mapping(cls, data: Any, key: str, nested: dict[str, Callable] | None = 
     if not isinstance(data, dict):
         raise ScenarioError(key, "must be a table", data, f"a TOML table [{key}]")
     nested = nested or {}
-    names = {f.name: f for f in dataclasses.fields(cls) if f.metadata.get("kind") != "key"}
+    names = _key_fields(cls)
     unknown = sorted(set(data) - set(names))
     if unknown:
         raise ScenarioError(join(key, unknown[0]), "unknown key", None,
                             "one of " + ", ".join(sorted(names)))
     kwargs = {}
     for name, f in names.items():
+        if name in data and name not in nested:         # the common case first: a plain value
+            kwargs[name] = data[name]
+            continue
         sub = join(key, name)
         if name in data:
             v = data[name]

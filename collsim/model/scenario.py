@@ -11,10 +11,10 @@ import json
 import math
 import tomllib
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 from ..errors import ScenarioError, ScenarioFileError
-from ._fields import MODEL, Rule, check, fld, from_mapping, keyfield, one_of, open_, positive, to_mapping
+from ._fields import MODEL, Rule, cachefield, check, derived, fld, from_mapping, keyfield, one_of, open_, positive, to_mapping
 from .ship import Bow, HullGirder, Ship, build_tanks, build_waterlines
 from .side import DoubleHull, Side, build_layers
 
@@ -105,6 +105,8 @@ class Scenario:
     struck: Ship = dataclasses.field(metadata=dict(kind="nested"))
     collision: Collision = dataclasses.field(metadata=dict(kind="nested"))
     solver: Solver = dataclasses.field(default_factory=Solver, metadata=dict(kind="nested"))
+    #: memo of the derived settings below (time step, contact period, …), computed once per scenario
+    derived_values: dict = cachefield()
 
     def __post_init__(self):
         check(self)
@@ -165,7 +167,7 @@ class Scenario:
         strain rate)."""
         return self.collision.speed * math.sin(math.radians(self.collision.angle))
 
-    @property
+    @derived
     def contact_stiffness(self) -> float:
         """k = π σ_c a b / c [N/m]: force per normal penetration of the paraboloid (oracle 1); for the
         other bow shapes the largest slope σ_c·dA_cut/dδ of the front's own force law at β = 90°
@@ -177,7 +179,7 @@ class Scenario:
             return stiffness(self.striking, 90.0) * self.struck.side.reference_pressure(self.normal_speed)
         return math.pi * self.struck.side.reference_pressure(self.normal_speed) * bow.a * bow.b / bow.c
 
-    @property
+    @derived
     def contact_period(self) -> float:
         """2π·sqrt(m*/k_β) with the rigid-body masses (a lower bound of the contact period) [s].
 
@@ -186,7 +188,7 @@ class Scenario:
         ma, mb = self.striking.mass, self.struck.mass
         return 2 * math.pi * math.sqrt(ma * mb / (ma + mb) / self.oblique_stiffness)
 
-    @property
+    @derived
     def oblique_stiffness(self) -> float:
         """k_β = k / sin²β [N/m]: the paraboloid's normal force per normal penetration when pressed
         into the side at the collision angle (the decoupled models' force law); other bow shapes: the
@@ -197,7 +199,7 @@ class Scenario:
             return stiffness(self.striking, self.collision.angle) * self.struck.side.reference_pressure(self.normal_speed)
         return self.contact_stiffness / math.sin(math.radians(self.collision.angle)) ** 2
 
-    @property
+    @derived
     def time_step(self) -> float:
         """Explicit ``solver.time_step``, else 10 ms Froude-scaled to L_B, at most period/100 [s]."""
         if self.solver.time_step is not None:
@@ -205,7 +207,7 @@ class Scenario:
         froude = FULL_SCALE_TIME_STEP * math.sqrt(self.struck.length / FULL_SCALE_LENGTH)
         return min(froude, self.contact_period / 100.0)
 
-    @property
+    @derived
     def max_duration(self) -> float:
         """Explicit ``solver.max_duration``, else 30 s Froude-scaled to L_B [s]."""
         if self.solver.max_duration is not None:
@@ -216,13 +218,10 @@ class Scenario:
         """Canonical plain-data form (all defaults filled in)."""
         return to_mapping(self)
 
-    @property
+    @derived
     def hash(self) -> str:
         """sha256 of the canonical JSON form, first 16 hex digits: identifies the inputs."""
-        parts = []
-        for name in ("collision", "environment", "format", "name", "solver", "striking", "struck"):
-            parts.append(f'"{name}":' + _canonical_json(getattr(self, name)))
-        blob = "{" + ",".join(parts) + "}"
+        blob = '{"collision":' + _canonical_json(self.collision) + "," + _hash_tail(self) + "}"
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
     def replace(self, **overrides: Any) -> "Scenario":
@@ -231,16 +230,65 @@ class Scenario:
 
 
 _JSON_CACHE: dict[int, tuple[Any, str]] = {}
+#: json.dumps(…, sort_keys=True, separators=(",", ":")) without building an encoder per call
+_COMPACT = json.JSONEncoder(sort_keys=True, separators=(",", ":"))
+_TAIL_CACHE: dict[tuple, tuple[tuple, str]] = {}
+#: the canonical form's keys after "collision", in their sorted order
+_TAIL_KEYS = ("environment", "format", "name", "solver", "striking", "struck")
+
+
+def _hash_tail(scn) -> str:
+    """The canonical JSON of a scenario's keys after "collision" (without braces), cached for the cases
+    of a sweep that share them as objects (a sweep that varies the collision has one tail)."""
+    objs = tuple(getattr(scn, k) for k in _TAIL_KEYS)
+    ident = tuple(map(id, objs))
+    hit = _TAIL_CACHE.get(ident)
+    if hit is not None and all(a is b for a, b in zip(hit[0], objs)):
+        return hit[1]
+    text = ",".join(f'"{k}":' + _canonical_json(v) for k, v in zip(_TAIL_KEYS, objs))
+    if len(_TAIL_CACHE) < 1024:
+        _TAIL_CACHE[ident] = (objs, text)
+    return text
+
+
+def _scalar_json(v) -> str:
+    """json.dumps of a scalar (the JSON encoder writes finite floats and ints by their repr)."""
+    if type(v) is float and math.isfinite(v):
+        return float.__repr__(v)
+    if type(v) is int:
+        return int.__repr__(v)
+    return json.dumps(v)
+
+
+_FLAT: dict[type, tuple[str, ...] | None] = {}
+
+
+def _flat_names(cls) -> tuple[str, ...] | None:
+    """The sorted field names of a model class whose fields are all scalars (float, int, bool, str:
+    its canonical JSON is written directly), else None."""
+    if cls not in _FLAT:
+        fields = [f for f in dataclasses.fields(cls) if f.metadata.get("kind") != "key"]
+        flat = (not hasattr(cls, "mapping_fields")
+                and all(f.metadata.get("kind") in (float, int, bool, str) and not f.metadata.get("omit_default")
+                        for f in fields))
+        _FLAT[cls] = tuple(sorted(f.name for f in fields)) if flat else None
+    return _FLAT[cls]
 
 
 def _canonical_json(obj) -> str:
     """json.dumps(to_mapping(obj), sort_keys=True, separators=(",", ":")), cached for the shared
-    (memoised, frozen) sub-objects of many scenarios."""
+    (memoised, frozen) sub-objects of many scenarios; a scalar or a flat object (each case's own
+    collision) written directly."""
+    if isinstance(obj, (str, int, float)) or obj is None:
+        return _scalar_json(obj)        # a scalar's JSON does not depend on sort_keys or the separators
+    flat = _flat_names(type(obj)) if dataclasses.is_dataclass(obj) else None
+    if flat is not None:
+        return "{" + ",".join(f'"{n}":' + _scalar_json(getattr(obj, n)) for n in flat) + "}"
     hit = _JSON_CACHE.get(id(obj))
     if hit is not None and hit[0] is obj:
         return hit[1]
-    text = json.dumps(to_mapping(obj), sort_keys=True, separators=(",", ":"))
-    if dataclasses.is_dataclass(obj) and len(_JSON_CACHE) < 8192:
+    text = _COMPACT.encode(to_mapping(obj))
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, Collision) and len(_JSON_CACHE) < 8192:
         _JSON_CACHE[id(obj)] = (obj, text)
     return text
 
@@ -309,6 +357,37 @@ def scenario_from_dict(data: dict) -> Scenario:
     if "format" not in data:
         raise ScenarioError("format", "missing required key", None, f"format = {FORMAT_VERSION}")
     return from_mapping(Scenario, data, "", _NESTED)
+
+
+def scenario_builder() -> Callable[[dict], Scenario]:
+    """A :func:`scenario_from_dict` for many mappings that share their unchanged tables by object — a
+    sweep's cases, each ``apply_overrides`` of one base: a table met again as the same object is
+    built (stripped, validated) once, and its sub-object reused without comparing its contents.
+    The caller promises not to mutate a table between two calls of one builder (``collsim.design.plan``
+    makes one builder per plan); the scenarios are the same as ``scenario_from_dict``'s."""
+    seen: dict[tuple[str, int], tuple[Any, Any]] = {}
+
+    def by_identity(name, build):
+        def get(value, key):
+            hit = seen.get((name, id(value)))
+            if hit is not None and hit[0] is value:
+                return hit[1]
+            obj = build(_strip_none(value), key)
+            if len(seen) < 4096:                        # holding the value keeps its id from being reused
+                seen[(name, id(value))] = (value, obj)
+            return obj
+        return get
+
+    # the collision table is each case's own (its swept values): stripped and built every time
+    nested = {name: by_identity(name, build) for name, build in _NESTED.items() if name != "collision"}
+    nested["collision"] = lambda value, key: _NESTED["collision"](_strip_none(value), key)
+
+    def build(data: dict) -> Scenario:
+        top = {k: v for k, v in data.items() if v is not None}
+        if "format" not in top:
+            raise ScenarioError("format", "missing required key", None, f"format = {FORMAT_VERSION}")
+        return from_mapping(Scenario, top, "", nested)
+    return build
 
 
 #: the most steps a case may take (typical cases take 2 000–5 000): beyond it a case's work and memory
