@@ -436,6 +436,7 @@ def _run_streaming(sweep: Sweep, out_dir: Path, cs: int, executor: str, resume: 
     try:
         if executor == "dask" and pending:
             _stream_dask(out_dir, pending, packed_chunk, done, workers, scheduler, bar, m["sweep_hash"])
+
         def run(chunk):
             pl, packed = packed_chunk(chunk)
             return (pl, *run_chunk(*packed.kernel_args(), on_progress=bar.update))
@@ -565,8 +566,9 @@ def _pack(pl: Plan):
 def _pipelined(chunks, run, write):
     """``write(chunk, *run(chunk))`` for each chunk, a chunk's write (its decoupled estimates and Parquet
     parts) done by a writer thread while ``run`` computes the next one — the kernel releases the GIL.
-    At most one write is in flight, a write's error is raised before the next chunk's is started, and
-    an interruption (an exception in ``run``) still waits for the write under way, which is atomic."""
+    At most one write is in flight; a failed write is raised as soon as the chunk computed meanwhile is
+    done, before that chunk is written or another is started; an interruption (an exception in
+    ``run``) still waits for the write under way, which is atomic."""
     from concurrent.futures import ThreadPoolExecutor
 
     with ThreadPoolExecutor(max_workers=1, thread_name_prefix="collsim-writer") as writer:
