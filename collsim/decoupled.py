@@ -75,7 +75,8 @@ def first_contact_point(ship, beta_rad):
         return first_contact(ship, math.degrees(beta_rad))[:2]
     from .kernels.case import first_contact_xy
 
-    return first_contact_xy(bow.a, bow.c, bow.length, bow.tip[0], beta_rad)
+    # the kernel's own formula run as Python: a call through the JIT dispatcher costs more than it
+    return first_contact_xy.py_func(bow.a, bow.c, bow.length, bow.tip[0], beta_rad)
 
 
 def _impact_parameters(scenarios) -> np.ndarray:
@@ -222,11 +223,11 @@ def energy_volume(scenario, row: np.ndarray) -> tuple[float, float, float]:
     cut area, its energy over its line force.  The folding members use the same mean crushing force
     as the coupled model; the shells are where the two differ.  Minorsky's relation (a fit to
     high-energy collisions) is 0 without destroyed steel."""
-    from .kernels import layout as L
-
     dh = scenario.struck.side.double_hull
     if dh is None:
         return math.nan, math.nan, math.nan
+    from .kernels import layout as L
+
     s0 = dh.flow_stress(scenario.normal_speed)
     q_w, _, _, q_s, _, _, _ = scenario.struck.side.structure(scenario.normal_speed).members
     r1 = [t * row[L.OUT_PLATING_V + i] / dh.rupture_depth(t)

@@ -22,6 +22,19 @@ def test_the_table_ships_with_the_package():
     assert np.all(np.isfinite(table)) and np.all(inf[..., :3] > 0)
 
 
+def test_the_table_s_grids_are_compared_to_round_off_not_to_the_bit():
+    """np.geomspace's last bits depend on the CPU's vector code (the file was written on another
+    machine than some that read it): a grid within a few ulps is the code's; another version's grid,
+    or one moved by a part in a billion, is not (the table would then be refused and every strip
+    solved)."""
+    for grid in (T.R_GRID, T.SIGMA_GRID, T.NU_GRID):
+        assert T.same_grid(grid.copy(), grid)
+        assert T.same_grid(grid * (1 + 4e-16 * np.sign(np.sin(np.arange(len(grid))))), grid)
+        assert not T.same_grid(grid * (1 + 1e-9), grid)
+        assert not T.same_grid(grid[:-1], grid)
+    assert not T.same_grid(np.geomspace(0.1, 12.0, 17), T.R_GRID[:17])
+
+
 @pytest.mark.parametrize("i, j", [(0, 0), (16, 6), (32, 10)])
 def test_the_shipped_table_is_what_its_script_computes(i, j):
     """Entries recomputed by tools/build_section_table.py's own function (to round-off: another

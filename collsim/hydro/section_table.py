@@ -62,14 +62,22 @@ def section_entry(r: float, sigma: float, n_panels: int = N_PANELS) -> tuple[np.
     return out, np.array([inf[key] / (_RHO * _T ** POWERS[key[1:]]) for key in KEYS[:4]])
 
 
+def same_grid(stored: np.ndarray, grid: np.ndarray) -> bool:
+    """Whether a grid read from the file is the code's, to round-off: ``np.geomspace`` evaluates its
+    powers with the CPU's own vector code, so the same call gives grids that differ in the last bit
+    on another machine (an AMD EPYC's R_GRID and NU_GRID differ from the Xeon's that wrote the file
+    by 1.8e-15 and 1.1e-16 relative); a grid of another version differs by far more."""
+    return stored.shape == grid.shape and bool(np.all(np.abs(stored - grid) <= 1e-12 * np.abs(grid)))
+
+
 @functools.cache
 def load_table():
     """(coefficients (R, S, NU, 8), at infinity (R, S, 4)) from the shipped file, or None without it."""
     if not TABLE_PATH.exists():
         return None
     d = np.load(TABLE_PATH)
-    if int(d["version"]) != TABLE_VERSION or not (np.array_equal(d["r"], R_GRID) and np.array_equal(d["sigma"], SIGMA_GRID)
-                                                  and np.array_equal(d["nu"], NU_GRID)):
+    if int(d["version"]) != TABLE_VERSION or not (same_grid(d["r"], R_GRID) and same_grid(d["sigma"], SIGMA_GRID)
+                                                  and same_grid(d["nu"], NU_GRID)):
         return None
     return d["table"], d["inf"]
 
