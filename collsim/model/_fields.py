@@ -229,7 +229,7 @@ _FIELD_NAMES: dict[type, tuple[str, ...]] = {}
 def _names(cls) -> tuple[str, ...]:
     names = _FIELD_NAMES.get(cls)
     if names is None:
-        names = _FIELD_NAMES[cls] = tuple(f.name for f in dataclasses.fields(cls) if f.metadata.get("kind") != "key")
+        names = _FIELD_NAMES[cls] = tuple(_key_fields(cls))
     return names
 
 

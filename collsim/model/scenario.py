@@ -14,7 +14,8 @@ from pathlib import Path
 from typing import Any, Callable
 
 from ..errors import ScenarioError, ScenarioFileError
-from ._fields import MODEL, Rule, cachefield, check, derived, fld, from_mapping, keyfield, one_of, open_, positive, to_mapping
+from ._fields import (MODEL, Rule, _key_fields, cachefield, check, derived, fld, from_mapping, keyfield, one_of,
+                      open_, positive, to_mapping)
 from .ship import Bow, HullGirder, Ship, build_tanks, build_waterlines
 from .side import DoubleHull, Side, build_layers
 
@@ -267,7 +268,7 @@ def _flat_names(cls) -> tuple[str, ...] | None:
     """The sorted field names of a model class whose fields are all scalars (float, int, bool, str:
     its canonical JSON is written directly), else None."""
     if cls not in _FLAT:
-        fields = [f for f in dataclasses.fields(cls) if f.metadata.get("kind") != "key"]
+        fields = _key_fields(cls).values()
         flat = (not hasattr(cls, "mapping_fields")
                 and all(f.metadata.get("kind") in (float, int, bool, str) and not f.metadata.get("omit_default")
                         for f in fields))
@@ -288,7 +289,7 @@ def _canonical_json(obj) -> str:
     if hit is not None and hit[0] is obj:
         return hit[1]
     text = _COMPACT.encode(to_mapping(obj))
-    if dataclasses.is_dataclass(obj) and not isinstance(obj, Collision) and len(_JSON_CACHE) < 8192:
+    if dataclasses.is_dataclass(obj) and len(_JSON_CACHE) < 8192:
         _JSON_CACHE[id(obj)] = (obj, text)
     return text
 
@@ -353,10 +354,14 @@ def _strip_none(d: Any) -> Any:
 
 def scenario_from_dict(data: dict) -> Scenario:
     """Validate a plain mapping (as parsed from TOML) into a :class:`Scenario`."""
-    data = _strip_none(data)
+    return _from_stripped(_strip_none(data), _NESTED)
+
+
+def _from_stripped(data: dict, nested: dict) -> Scenario:
+    """The scenario of a mapping without None values, its tables built by ``nested``."""
     if "format" not in data:
         raise ScenarioError("format", "missing required key", None, f"format = {FORMAT_VERSION}")
-    return from_mapping(Scenario, data, "", _NESTED)
+    return from_mapping(Scenario, data, "", nested)
 
 
 def scenario_builder() -> Callable[[dict], Scenario]:
@@ -383,10 +388,7 @@ def scenario_builder() -> Callable[[dict], Scenario]:
     nested["collision"] = lambda value, key: _NESTED["collision"](_strip_none(value), key)
 
     def build(data: dict) -> Scenario:
-        top = {k: v for k, v in data.items() if v is not None}
-        if "format" not in top:
-            raise ScenarioError("format", "missing required key", None, f"format = {FORMAT_VERSION}")
-        return from_mapping(Scenario, top, "", nested)
+        return _from_stripped({k: v for k, v in data.items() if v is not None}, nested)
     return build
 
 
