@@ -91,8 +91,10 @@ CHEAPEST = ROOT / "scenarios" / "full_scale_inland_tanker.toml"
 def sweep_overhead(base: Path, ncase: int, cores: int, reps: int, folder: Path) -> dict:
     """End-to-end sweep (plan, validation, packing, kernel, Parquet parts and manifest) against the
     kernel alone on the same packed cases, over the collision angle 70…110°. The two are timed
-    alternately and the fastest of each is kept: on a shared machine the minimum is the reading
-    least disturbed by other work, and alternating keeps a slow spell from favouring either."""
+    alternately, ``reps`` times each: ``io_overhead`` compares the fastest of each (on a shared
+    machine the minimum is the reading least disturbed by other work), ``io_overhead_paired`` is the
+    median over the pairs of a kernel run and the sweep run right after it (a slow spell of the
+    machine then slows both of a pair)."""
     folder.mkdir(parents=True)
     path = folder / "sweep.toml"
     path.write_text(f'format = 1\nbase = "{base}"\n[sweep]\nmethod = "grid"\nchunk_size = {ncase // 4}\n'
@@ -117,7 +119,8 @@ def sweep_overhead(base: Path, ncase: int, cores: int, reps: int, folder: Path) 
     finally:
         numba.set_num_threads(old)
     return {"cases": ncase, "scenario": base.name, "kernel_s": min(kernel), "sweep_s": min(whole),
-            "io_overhead": min(whole) / min(kernel) - 1}
+            "io_overhead": min(whole) / min(kernel) - 1,
+            "io_overhead_paired": statistics.median(w / k for w, k in zip(whole, kernel)) - 1}
 
 
 def flop_rate() -> float:
@@ -329,7 +332,8 @@ def main(argv=None) -> int:
     print()
     for label, sw_ in (("default case", res["sweep"]), (f"cheapest member ({CHEAPEST.stem})", res["sweep_cheapest"])):
         print(f"sweep of {ncase} cases, {label}: kernel only {sw_['kernel_s']:.3f} s, end-to-end with validation, "
-              f"packing and Parquet {sw_['sweep_s']:.3f} s: overhead {100 * sw_['io_overhead']:.1f} % (target < 10 %)")
+              f"packing and Parquet {sw_['sweep_s']:.3f} s: overhead {100 * sw_['io_overhead']:.1f} % (fastest runs), "
+              f"{100 * sw_['io_overhead_paired']:.1f} % (median of the pairs; target < 10 %)")
     print(f"Dask, local cluster of 2 workers (start-up included): {t_dask:.2f} s vs local {res['sweep']['sweep_s']:.2f} s; "
           f"same dataset: {same}")
 

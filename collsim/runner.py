@@ -29,6 +29,7 @@ import contextlib
 import json
 import logging
 import os
+import re
 import sys
 import time
 from collections import Counter
@@ -178,11 +179,19 @@ def _rebuilt_manifest(out_dir: Path, sweep: Sweep, n_cases: int, chunk_size: int
     return m
 
 
+def _check_new_folder(out_dir: Path) -> None:
+    """A new sweep needs a folder that does not exist or is empty (a killed first run's empty part folders
+    and lock excepted)."""
+    if (out_dir / MANIFEST).exists():
+        raise OutputError(f"{out_dir}: holds a sweep already; pass --resume to finish it, or choose a new folder")
+    if out_dir.exists() and any(p.name not in (*DATASETS, ".collsim.lock") or (p.is_dir() and any(p.iterdir()))
+                                for p in out_dir.iterdir()):
+        raise OutputError(f"{out_dir}: exists and is not empty; choose a new folder")
+
+
 def _open_manifest(out_dir: Path, sweep: Sweep, n_cases: int, chunk_size: int, resume: bool) -> dict:
     mpath = out_dir / MANIFEST
-    if mpath.exists():
-        if not resume:
-            raise OutputError(f"{out_dir}: holds a sweep already; pass --resume to finish it, or choose a new folder")
+    if mpath.exists() and resume:
         try:
             m = read_manifest(out_dir)
         except OutputError:
@@ -194,9 +203,7 @@ def _open_manifest(out_dir: Path, sweep: Sweep, n_cases: int, chunk_size: int, r
         return m
     if resume:
         raise OutputError(f"{out_dir}: no sweep to resume there (no {MANIFEST})")
-    if out_dir.exists() and any(p.name not in (*DATASETS, ".collsim.lock") or (p.is_dir() and any(p.iterdir()))
-                                for p in out_dir.iterdir()):
-        raise OutputError(f"{out_dir}: exists and is not empty; choose a new folder")
+    _check_new_folder(out_dir)                          # a sweep there already, or other files
     try:
         for ds in DATASETS:
             (out_dir / ds).mkdir(parents=True, exist_ok=True)
@@ -304,13 +311,14 @@ def run_chunk(ship_table, ship_a, ship_b, case_table, osc_table, mem_table, ss_t
     writes each case's status when the case ends, and releases the GIL while it runs)."""
     import threading
 
+    import numba
+
     from .kernels.batch import simulate_batch, simulate_batch_serial
 
     n = case_table.shape[0]
     out = np.zeros((n, L.N_OUT))
     status = np.full(n, -1, dtype=np.int64)            # −1: not finished yet
     path = np.zeros((n, L.PATH_N, 2))
-    fn = simulate_batch if parallel else simulate_batch_serial
     stop = threading.Event()
     seen = [0]
 
@@ -325,8 +333,12 @@ def run_chunk(ship_table, ship_a, ship_b, case_table, osc_table, mem_table, ss_t
     if watcher:
         watcher.start()
     try:
-        fn(ship_table, ship_a, ship_b, np.ascontiguousarray(case_table), osc_table, mem_table, ss_table, bow_table,
-           out, status, path)
+        args = (ship_table, ship_a, ship_b, np.ascontiguousarray(case_table), osc_table, mem_table, ss_table,
+                bow_table, out, status, path)
+        if parallel:
+            simulate_batch(*args, numba.get_num_threads())
+        else:
+            simulate_batch_serial(*args)
     finally:
         stop.set()
         if watcher:
@@ -382,21 +394,29 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, executor: str = "local", wor
     cs = chunk_size or sweep.chunk_size
     if sweep.n_cases > PLAN_AHEAD:
         return _run_streaming(sweep, out_dir, cs, executor, resume, threads, progress, t0, workers, scheduler)
-    pl = plan(sweep)                                   # every case validated before anything is written
-    _count_hulls(pl)
-    packed = _pack(pl)
-    _warn_once(pl)
-    m = _open_manifest(out_dir, sweep, len(pl.cases), cs, resume)
+    head = _Head.start(sweep, out_dir, cs, threads) if executor == "local" and not resume else None
+    try:
+        pl, rest, off = _plan_after(sweep, head)       # every case validated before anything is written
+        _count_hulls(pl)
+        packed = _pack(rest)
+        _warn_once(pl)
+        m = _open_manifest(out_dir, sweep, len(pl.cases), cs, resume)
+    except BaseException:
+        if head is not None:
+            head.wait()                                # the kernel cannot be stopped: let it end, then report
+        raise
     lock = _lock(out_dir)
     pending = [c for c in m["chunks"] if not _is_done(out_dir, c, m["sweep_hash"])]
     bar = _progress(len(pl.cases), len(pl.cases) - sum(c["stop"] - c["start"] for c in pending), progress)
     try:
         if pending:
             if executor == "local":
-                _run_local(out_dir, pl, sweep, m, pending, packed, threads, bar)
+                _run_local(out_dir, pl, sweep, m, pending, packed, off, head, threads, bar)
             else:
                 _run_dask(out_dir, pl, sweep, m, pending, packed, workers, scheduler, bar)
     finally:
+        if head is not None:
+            head.wait()
         bar.close()
         lock.close()
     counts = Counter()
@@ -418,7 +438,7 @@ def _run_streaming(sweep: Sweep, out_dir: Path, cs: int, executor: str, resume: 
     the grouped report, the chunks before it kept."""
     n = sweep.n_cases
     first = plan(sweep, start=0, stop=min(cs, n))
-    _warn_once(first)
+    _warn_once(first, first_chunk=True)
     m = _open_manifest(out_dir, sweep, n, cs, resume)
     lock = _lock(out_dir)
     counts: Counter = Counter()
@@ -505,21 +525,24 @@ def _lock(out_dir: Path):
 MANY_HULLS = 8
 
 
-def _count_hulls(pl: Plan) -> int:
+def _count_hulls(pl: Plan, uncached: bool = False) -> int:
     """Distinct hull shapes whose radiation coefficients the sweep needs (each about 20 s the first time
-    on a machine; geometrically similar ships share one, :func:`collsim.hydro.strip.shape_id`);
-    announced on the ``collsim.hydro`` logger when there are many (a sweep over draught)."""
-    from .hydro.strip import log, shape_id
+    on a machine; geometrically similar ships share one, :func:`collsim.hydro.strip.shape_path`);
+    announced on the ``collsim.hydro`` logger when there are many (a sweep over draught).  ``uncached``:
+    count only those not yet computed on this machine, and announce nothing."""
+    from .hydro.strip import is_cached, log, shape_path
 
-    seen: dict[tuple, str] = {}
+    seen: dict[tuple, Path] = {}
     for s in pl.scenarios:
         if s.solver.radiation != "memory" or s.solver.hull_coefficients == "interpolated":
             continue                                  # interpolated hulls cost milliseconds
         for ship in (s.striking, s.struck):
             ident = (id(ship), s.environment.water_density)
             if ident not in seen:                     # cases share their unchanged ships
-                seen[ident] = shape_id(ship, s.environment.water_density)
-    hulls = set(seen.values())
+                seen[ident] = shape_path(ship, s.environment.water_density)
+    hulls = {p for p in seen.values() if not (uncached and is_cached(p))}
+    if uncached:
+        return len(hulls)
     if len(hulls) > MANY_HULLS:
         log.warning("the sweep has %d distinct hull shapes with radiation = \"memory\": the strip theory takes "
                     "about 20 s for each one not yet cached (up to %.0f min); geometrically similar ships share "
@@ -528,18 +551,31 @@ def _count_hulls(pl: Plan) -> int:
     return len(hulls)
 
 
-def _warn_once(pl: Plan):
+def _warn_once(pl: Plan, first_chunk: bool = False):
+    """Each preflight warning once for the sweep, with the number of its cases it concerns: messages
+    that differ only in the key's value and the numbers after it are one warning (a glancing angle
+    met at 172° and at 174°), shown as the first case's.  ``first_chunk``: the plan is a streamed
+    sweep's first chunk, which the counts then say."""
     import warnings
 
     from .single import CollsimWarning, preflight
 
-    seen = set()
+    first: dict[str, list] = {}
     for scn in pl.scenarios:
         for msg in preflight(scn):
-            key = msg.split(":")[0]
-            if key not in seen:
-                seen.add(key)
-                warnings.warn(f"{msg} (reported once for the sweep)", CollsimWarning, stacklevel=3)
+            head, _, rest = msg.partition(":")
+            key = head.split(" = ")[0] + ":" + _NUMBER.sub("#", rest)
+            if key in first:
+                first[key][1] += 1
+            else:
+                first[key] = [msg, 1]
+    of = f"of the first {len(pl.scenarios)} cases" if first_chunk else f"of {len(pl.scenarios)} cases"
+    for msg, count in first.values():
+        warnings.warn(f"{msg} ({count} {of}; reported once for the sweep)", CollsimWarning, stacklevel=3)
+
+
+#: a number in a preflight message (its value, a limit derived from it)
+_NUMBER = re.compile(r"[-+]?\d+(?:\.\d*)?(?:[eE][-+]?\d+)?")
 
 
 @contextlib.contextmanager
@@ -582,11 +618,96 @@ def _pipelined(chunks, run, write):
             pending.result()
 
 
-def _run_local(out_dir, pl, sweep, m, pending, packed, threads, bar):
+def _run_local(out_dir, pl, sweep, m, pending, packed, off, head, threads, bar):
+    """The pending chunks on this machine; ``packed`` holds the cases from ``off`` on, the ``head`` (if
+    any) the first ones, already under way."""
+    def run(chunk):
+        s, e = chunk["start"], chunk["stop"]
+        parts = []
+        if head is not None and s < head.stop:            # the head lies within the first chunk
+            parts.append(head.result(bar.update))
+            s = head.stop
+        if e > s:
+            parts.append(run_chunk(*packed.kernel_args(s - off, e - off), on_progress=bar.update))
+        return parts[0] if len(parts) == 1 else tuple(np.concatenate(x) for x in zip(*parts))
+
     with _kernel_threads(threads):
-        _pipelined(pending,
-                   lambda chunk: run_chunk(*packed.kernel_args(chunk["start"], chunk["stop"]), on_progress=bar.update),
+        _pipelined(pending, run,
                    lambda chunk, out, status, path: _write_chunk(out_dir, pl, sweep, m, chunk, out, status, path))
+
+
+#: a fresh local sweep of at least HEAD_MIN cases runs its first 1/HEAD_SHARE (at most a chunk) while
+#: the rest are planned, validated and packed (Python, one core) — the kernel releases the GIL
+HEAD_MIN = 64
+HEAD_SHARE = 8
+
+
+class _Head:
+    """The kernel on a sweep's first cases, in a thread, while the main thread plans the others: their
+    results wait in memory until every case is validated (nothing is written before).  If planning
+    fails, the head's kernel is waited for (it cannot be stopped; it is short) and its results dropped."""
+
+    def __init__(self, pl: Plan, packed, threads):
+        import threading
+
+        import numba
+
+        threads = threads or numba.get_num_threads()        # the caller's count: a new thread has Numba's default
+        self.plan, self.stop = pl, len(pl.cases)
+        self._out, self._error = None, None
+        self._thread = threading.Thread(target=self._run, args=(packed, threads), name="collsim-head")
+        self._thread.start()
+
+    @classmethod
+    def start(cls, sweep: Sweep, out_dir: Path, chunk_size: int, threads) -> _Head | None:
+        """The head under way, or None: a small sweep, an unusable folder (reported now, before any work),
+        or failing first cases (the whole plan then reports every failing case)."""
+        n = sweep.n_cases
+        if n < HEAD_MIN:
+            return None
+        _check_new_folder(out_dir)
+        try:
+            pl = plan(sweep, start=0, stop=min(chunk_size, max(1, n // HEAD_SHARE)))
+            if _count_hulls(pl, uncached=True):         # a strip-theory solve (~20 s) would come first
+                return None
+            packed = _pack(pl)
+        except ScenarioError:
+            return None
+        return cls(pl, packed, threads)
+
+    def _run(self, packed, threads):
+        try:
+            with _kernel_threads(threads):               # numba's thread count is per thread
+                self._out = run_chunk(*packed.kernel_args())
+        except BaseException as exc:                     # raised where the results are taken
+            self._error = exc
+
+    def wait(self):
+        self._thread.join()
+
+    def result(self, on_progress):
+        """(out, status, path) of the head's cases, counted on the progress bar when they are taken."""
+        self.wait()
+        if self._error is not None:
+            raise self._error
+        on_progress(self.stop)
+        return self._out
+
+
+def _plan_after(sweep: Sweep, head: _Head | None):
+    """(plan of every case, plan of the cases from ``off`` on, off): the cases after the head planned;
+    when some fail, every case is planned again so that the report counts them all."""
+    if head is None:
+        pl = plan(sweep)
+        return pl, pl, 0
+    try:
+        rest = plan(sweep, start=head.stop)
+    except ScenarioError:
+        plan(sweep)                                      # raises the report over the whole sweep
+        raise
+    whole = Plan(sweep=sweep, cases=pd.concat([head.plan.cases, rest.cases], ignore_index=True),
+                 scenarios=head.plan.scenarios + rest.scenarios)
+    return whole, rest, head.stop
 
 
 #: how long to wait for a Dask scheduler given with --scheduler [s]

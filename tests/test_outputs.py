@@ -4,6 +4,7 @@ import json
 import subprocess
 import sys
 
+import numba
 import numpy as np
 import pandas as pd
 import pyarrow.parquet as pq
@@ -91,7 +92,7 @@ def test_batch_kernel_equals_single_runs_bit_for_bit():
     out = np.zeros((n, L.N_OUT))
     status = np.zeros(n, dtype=np.int64)
     path = np.zeros((n, L.PATH_N, 2))
-    simulate_batch(*packed.kernel_args(), out, status, path)
+    simulate_batch(*packed.kernel_args(), out, status, path, numba.get_num_threads())
     for i, scn in enumerate(scns):
         single = collsim.simulate(scn, timeseries=False)
         assert L.STATUS_NAMES[status[i]] == single.status

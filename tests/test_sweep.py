@@ -19,6 +19,7 @@ from scipy import stats
 import collsim
 from collsim.cli import main
 from collsim.design import load_sweep, plan, sweep_from_dict, trapezoid_ppf
+from collsim.single import CollsimWarning
 from helpers import SCENARIOS, SWEEP_FILES
 
 BASE60 = str(SCENARIOS / "model_scale_oblique_60.toml")
@@ -370,3 +371,18 @@ def test_a_sweep_over_draught_counts_its_hulls_and_warns_before_computing_many(t
         caplog.clear()
         assert _count_hulls(sweep(MANY_HULLS, "constant")) == 0
         assert not caplog.records
+
+
+def test_a_preflight_warning_is_given_once_for_the_sweep_with_its_count(tmp_path):
+    """Two glancing angles (5° and 6°: the paraboloid covers 10°…170°) are one warning, shown with the
+    first one's value and the count of the cases it concerns; the cases still run (status
+    glancing_angle)."""
+    sweep = write_sweep(tmp_path, f'format = 1\nbase = "{BASE60}"\n[sweep]\nmethod = "grid"\n'
+                                  '[sweep.parameters]\n"collision.angle" = { values = [5, 60, 6, 90] }\n')
+    with pytest.warns(CollsimWarning) as record:
+        report = collsim.sweep(sweep, tmp_path / "out", progress=False)
+    msgs = [str(w.message) for w in record if issubclass(w.category, CollsimWarning)]
+    glancing = [m for m in msgs if "glancing_angle" in m]
+    assert len(glancing) == 1, msgs
+    assert glancing[0].startswith("collision.angle = 5:") and "(2 of 4 cases; reported once for the sweep)" in glancing[0]
+    assert report.status_counts.get("glancing_angle") == 2

@@ -49,7 +49,8 @@ STATUS_TEXT = {
                       "status, so a run that blew up and then rolled or overran gets this one",
     "glancing_angle": "not run: at this angle the first contact lies on a part of the bow that is not described (the "
                       "rim of the usable bulb, the end of the lines), so that part would strike first (`validate` and "
-                      "`run` warn with the bow's range of angles)",
+                      "`run` warn with the bow's range of angles; a sweep warns once, with the number of its cases at such "
+                      "angles)",
 }
 
 

@@ -227,11 +227,23 @@ def hull_hydro(ship, rho: float, g: float, n_stations: int = 12, n_freq: int = 6
     return hh
 
 
-def shape_id(ship, rho: float, n_stations: int = 12, n_freq: int = 64, n_panels: int = 32, top: float = 4.0) -> str:
-    """The name of a ship's hull shape: equal for geometrically similar ships (their COGs alike),
-    whose coefficients come from one solve."""
+def shape_path(ship, rho: float, n_stations: int = 12, n_freq: int = 64, n_panels: int = 32,
+               top: float = 4.0) -> Path:
+    """The cache file of a ship's solved hull shape: the same for geometrically similar ships (their
+    COGs alike), whose coefficients come from one solve."""
     nd, dxl, zgl, live = hull_shape(ship, rho, n_stations)
-    return _canonical_plan(nd, dxl, zgl, live, n_freq, n_panels, top, REF_LENGTH)[-1].stem
+    return _canonical_plan(nd, dxl, zgl, live, n_freq, n_panels, top, REF_LENGTH)[-1]
+
+
+def shape_id(ship, rho: float, n_stations: int = 12, n_freq: int = 64, n_panels: int = 32, top: float = 4.0) -> str:
+    """The name of a ship's hull shape (:func:`shape_path`'s file name)."""
+    return shape_path(ship, rho, n_stations, n_freq, n_panels, top).stem
+
+
+def is_cached(path: Path) -> bool:
+    """Whether the solved coefficients of the hull shape at ``path`` (:func:`shape_path`) are at hand:
+    read in this process or on disk, so that using them costs no solve."""
+    return path in _LOADED or path.exists()
 
 
 def canonical_hydro(nd, dxl, zgl, live, n_freq=64, n_panels=32, top=4.0, cache=True, who="",

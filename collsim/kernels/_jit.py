@@ -11,8 +11,9 @@
   instead of raising inside a kernel;
 - ``nogil=True``: kernels release the GIL (threads of a Dask worker can run them side by side).
 
-And :func:`borrow`, the one low-level tool of the kernels: a view of an array that does not count
-references, for the hot loops (see its docstring).
+And the kernels' two low-level tools: :func:`borrow`, a view of an array that does not count
+references, for the hot loops, and :func:`take_next`, an atomic counter, for the batch kernel's
+dynamic scheduling (see their docstrings).
 """
 import hashlib
 import os
@@ -20,6 +21,7 @@ from pathlib import Path
 
 import numba
 from numba import types
+from numba.core import cgutils
 from numba.extending import intrinsic
 from numba.np.arrayobj import make_array
 
@@ -79,3 +81,19 @@ def borrow(typingctx, arr):
         return ary._getvalue()
 
     return arr(arr), codegen
+
+
+@intrinsic
+def take_next(typingctx, counter):
+    """counter[0] += 1 as one atomic operation; returns the value before.  The batch kernel's threads
+    each take their next case this way (:func:`collsim.kernels.batch.simulate_batch`): every value is
+    handed out once, whichever thread asks.  ``counter`` is a 1-element int64 array."""
+    if not (isinstance(counter, types.Array) and counter.dtype == types.int64):
+        return None
+
+    def codegen(context, builder, sig, args):
+        ary = make_array(sig.args[0])(context, builder, value=args[0])
+        ptr = cgutils.get_item_pointer(context, builder, sig.args[0], ary, [context.get_constant(types.intp, 0)])
+        return builder.atomic_rmw("add", ptr, context.get_constant(types.int64, 1), "monotonic")
+
+    return types.int64(counter), codegen
