@@ -94,7 +94,9 @@ def sweep_overhead(base: Path, ncase: int, cores: int, reps: int, folder: Path) 
     alternately, ``reps`` times each: ``io_overhead`` compares the fastest of each (on a shared
     machine the minimum is the reading least disturbed by other work), ``io_overhead_paired`` is the
     median over the pairs of a kernel run and the sweep run right after it (a slow spell of the
-    machine then slows both of a pair)."""
+    machine then slows both of a pair).  ``cpu_overhead_paired`` is the same median for the process's
+    CPU time (all its threads): the Python's added work, which a shared machine's stolen time does
+    not enter — the wall-clock readings also hold the cores' idle time, the CPU reading does not."""
     folder.mkdir(parents=True)
     path = folder / "sweep.toml"
     path.write_text(f'format = 1\nbase = "{base}"\n[sweep]\nmethod = "grid"\nchunk_size = {ncase // 4}\n'
@@ -108,19 +110,22 @@ def sweep_overhead(base: Path, ncase: int, cores: int, reps: int, folder: Path) 
     try:
         run_chunk(*p.kernel_args(0, 1))
         args = p.kernel_args()
-        kernel, whole = [], []
+        kernel, whole, kernel_cpu, whole_cpu = [], [], [], []
         for r in range(reps):
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             run_chunk(*args)
             kernel.append(time.perf_counter() - t)
-            t = time.perf_counter()
+            kernel_cpu.append(time.process_time() - c)
+            t, c = time.perf_counter(), time.process_time()
             collsim.sweep(sw, folder / f"out{r}", progress=False)
             whole.append(time.perf_counter() - t)
+            whole_cpu.append(time.process_time() - c)
     finally:
         numba.set_num_threads(old)
     return {"cases": ncase, "scenario": base.name, "kernel_s": min(kernel), "sweep_s": min(whole),
             "io_overhead": min(whole) / min(kernel) - 1,
-            "io_overhead_paired": statistics.median(w / k for w, k in zip(whole, kernel)) - 1}
+            "io_overhead_paired": statistics.median(w / k for w, k in zip(whole, kernel)) - 1,
+            "cpu_overhead_paired": statistics.median(w / k for w, k in zip(whole_cpu, kernel_cpu)) - 1}
 
 
 def flop_rate() -> float:
@@ -321,8 +326,9 @@ def main(argv=None) -> int:
     # --- sweep end-to-end vs kernel only: the default case and the family's cheapest member per case
     ncase = 256 if q else 2048
     with tempfile.TemporaryDirectory() as tmp:
-        res["sweep"] = sweep_overhead(BASE, ncase, cores, reps, Path(tmp) / "default")
-        res["sweep_cheapest"] = sweep_overhead(CHEAPEST, ncase, cores, reps, Path(tmp) / "cheapest")
+        pairs = reps if q else 9                         # a shared machine's noise: more pairs for the median
+        res["sweep"] = sweep_overhead(BASE, ncase, cores, pairs, Path(tmp) / "default")
+        res["sweep_cheapest"] = sweep_overhead(CHEAPEST, ncase, cores, pairs, Path(tmp) / "cheapest")
         sw = collsim.load_sweep(Path(tmp) / "default" / "sweep.toml")
         t0 = time.perf_counter()
         collsim.sweep(sw, Path(tmp) / "dask", executor="dask", workers=2, progress=False)
@@ -333,7 +339,8 @@ def main(argv=None) -> int:
     for label, sw_ in (("default case", res["sweep"]), (f"cheapest member ({CHEAPEST.stem})", res["sweep_cheapest"])):
         print(f"sweep of {ncase} cases, {label}: kernel only {sw_['kernel_s']:.3f} s, end-to-end with validation, "
               f"packing and Parquet {sw_['sweep_s']:.3f} s: overhead {100 * sw_['io_overhead']:.1f} % (fastest runs), "
-              f"{100 * sw_['io_overhead_paired']:.1f} % (median of the pairs; target < 10 %)")
+              f"{100 * sw_['io_overhead_paired']:.1f} % (median of the pairs; target < 10 %); CPU time "
+              f"{100 * sw_['cpu_overhead_paired']:+.1f} % (median of the pairs)")
     print(f"Dask, local cluster of 2 workers (start-up included): {t_dask:.2f} s vs local {res['sweep']['sweep_s']:.2f} s; "
           f"same dataset: {same}")
 

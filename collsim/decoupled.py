@@ -46,6 +46,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import sides
+from .bows import first_contact, force_law
+from .kernels import layout as L
+from .kernels.case import first_contact_xy
 
 @dataclass(frozen=True)
 class ZhangResult:
@@ -70,11 +73,7 @@ def first_contact_point(ship, beta_rad):
     starting point (``collsim.kernels.case.first_contact_xy``, ``collsim.bows.first_contact``)."""
     bow = ship.bow
     if bow.shape != "paraboloid":
-        from .bows import first_contact
-
         return first_contact(ship, math.degrees(beta_rad))[:2]
-    from .kernels.case import first_contact_xy
-
     # the kernel's own formula run as Python: a call through the JIT dispatcher costs more than it
     return first_contact_xy.py_func(bow.a, bow.c, bow.length, bow.tip[0], beta_rad)
 
@@ -82,14 +81,16 @@ def first_contact_point(ship, beta_rad):
 def _impact_parameters(scenarios) -> np.ndarray:
     """Per case: A's and B's planar masses (m_x, m_y, I_z), β, A's contact point (A frame), B's
     contact point from its COG, the speeds and μ — the inputs of the impact, one row a case."""
-    P = np.empty((len(scenarios), 14))
-    for i, scn in enumerate(scenarios):
+    planar: dict[int, tuple] = {}                  # the cases of a sweep share their ships (held by the list)
+    rows = []
+    for scn in scenarios:
         a, b, col = scn.striking, scn.struck, scn.collision
+        pa = planar.get(id(a)) or planar.setdefault(id(a), _planar(a))
+        pb = planar.get(id(b)) or planar.setdefault(id(b), _planar(b))
         beta = math.radians(col.angle)
-        P[i] = (*_planar(a), *_planar(b), beta, *first_contact_point(a, beta),
-                col.eccentricity * b.length - b.lcg, 0.5 * b.breadth,
-                col.speed, col.struck_speed, scn.struck.side.friction_coefficient)
-    return P
+        rows.append((*pa, *pb, beta, *first_contact_point(a, beta), col.eccentricity * b.length - b.lcg,
+                     0.5 * b.breadth, col.speed, col.struck_speed, b.side.friction_coefficient))
+    return np.array(rows, dtype=float).reshape(len(scenarios), 14)
 
 
 def _mobility(m_x, m_y, i_z, psi, r):
@@ -176,8 +177,6 @@ def decoupled_damage(scenario, normal_energy: float) -> tuple[float, float]:
     bow, side = scenario.striking.bow, scenario.struck.side
     sb = math.sin(math.radians(scenario.collision.angle))
     if bow.shape != "paraboloid":
-        from .bows import force_law
-
         law = force_law(scenario.striking, scenario.collision.angle)
         if side.model == "homogeneous":
             depth = law.depth_for(max(normal_energy, 0.0) / side.crushing_strength)
@@ -206,7 +205,8 @@ def decoupled_columns(scenarios, out: np.ndarray | None = None) -> dict[str, np.
     ev = np.full((len(scenarios), 3), np.nan)
     if out is not None:
         for i, s in enumerate(scenarios):
-            ev[i] = energy_volume(s, out[i])
+            if s.struck.side.double_hull is not None:   # NaN for the other sides
+                ev[i] = energy_volume(s, out[i])
     cols["destroyed_steel_volume"], cols["minorsky_volume_energy"], cols["pedersen_zhang_energy"] = ev.T
     return cols
 
@@ -226,8 +226,6 @@ def energy_volume(scenario, row: np.ndarray) -> tuple[float, float, float]:
     dh = scenario.struck.side.double_hull
     if dh is None:
         return math.nan, math.nan, math.nan
-    from .kernels import layout as L
-
     s0 = dh.flow_stress(scenario.normal_speed)
     q_w, _, _, q_s, _, _, _ = scenario.struck.side.structure(scenario.normal_speed).members
     r1 = [t * row[L.OUT_PLATING_V + i] / dh.rupture_depth(t)

@@ -23,6 +23,7 @@ import numpy as np
 from . import sides
 from .bows import first_contact, force_law, front_table, table_rows
 from .errors import ScenarioError, grouped_failures
+from .decoupled import decoupled_damage, minorsky
 from .checks import (check_bending_step, check_liquid_inertia, check_sloshing_step, check_stability,
                      girder_mass_per_length)
 from .hydro import generalised_mass, hoerner_cd
@@ -258,8 +259,6 @@ def expected_axial_advance(scenario: Scenario) -> float:
     """How far along its axis the paraboloid is expected to advance into the side [m]: 1.25 × the decoupled
     penetration (Minorsky's normal energy on the paraboloid's closed-form force law, a layered side's
     pressures over depth included) over sin β, at most the bulb's usable length."""
-    from .decoupled import decoupled_damage, minorsky
-
     bow = scenario.striking.bow
     sb = abs(math.sin(math.radians(scenario.collision.angle)))
     depth, _ = decoupled_damage(scenario, minorsky(scenario))
@@ -294,8 +293,6 @@ def pack_table_bow_case(scenario: Scenario, row: np.ndarray) -> None:
     the height of the front's cut at 1.25 × the decoupled penetration (Minorsky's normal energy with
     the front's own force law, ``collsim.bows.ForceLaw``), at least 1/240 of the table's extents —
     and extending over the whole table plus the sliding allowance (docs/model.md §4)."""
-    from .decoupled import minorsky
-
     a, col, sol = scenario.striking, scenario.collision, scenario.solver
     tab = front_table(a)
     fx, fy, _, glancing = first_contact(a, col.angle)

@@ -44,7 +44,7 @@ from .decoupled import decoupled_columns
 from .errors import OutputError, ScenarioError
 from ._atomic import write_atomic
 from .io import energy_table, penetration_table, write_table_atomic
-from .io.schema import cases_table
+from .io.schema import cases_table, status_names
 from .kernels import layout as L
 from .pack import pack_batch
 from .statistics import PLATINGS, breach_probability
@@ -377,6 +377,8 @@ def _write_chunk(out_dir, pl: Plan, sweep, m, chunk, out, status, path, lazy: bo
     write_table_atomic(energy_table(ids, status, out, dec, meta), _part(out_dir, "energy", chunk["index"]))
     write_table_atomic(penetration_table(ids, status, out, path, meta), _part(out_dir, "penetration", chunk["index"]))
     chunk["state"] = "done"
+    if not lazy:                                         # a planned-ahead sweep's report counts them from here
+        m.setdefault("_counts", {})[chunk["index"]] = Counter(status_names(status))
     now = time.monotonic()
     if not lazy or now - m.get("_written", 0.0) > MANIFEST_PERIOD:
         write_manifest(m, out_dir)
@@ -420,8 +422,10 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, executor: str = "local", wor
         bar.close()
         lock.close()
     counts = Counter()
+    written = m.get("_counts", {})                      # the chunks written now: counted as they were
     for c in m["chunks"]:
-        counts.update(pd.read_parquet(_part(out_dir, "energy", c["index"]), columns=["status"]).status)
+        counts.update(written[c["index"]] if c["index"] in written else
+                      pd.read_parquet(_part(out_dir, "energy", c["index"]), columns=["status"]).status)
     return SweepReport(out_dir=out_dir, n_cases=len(pl.cases), n_chunks=len(m["chunks"]), chunks_run=len(pending),
                        status_counts=dict(counts), seconds=time.monotonic() - t0)
 
@@ -561,8 +565,9 @@ def _warn_once(pl: Plan, first_chunk: bool = False):
     from .single import CollsimWarning, preflight
 
     first: dict[str, list] = {}
+    memo: dict = {}                                      # the ships' part once per set of shared objects
     for scn in pl.scenarios:
-        for msg in preflight(scn):
+        for msg in preflight(scn, memo):
             head, _, rest = msg.partition(":")
             key = head.split(" = ")[0] + ":" + _NUMBER.sub("#", rest)
             if key in first:

@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 import math
+import operator
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -15,6 +16,8 @@ import numpy as np
 import pandas as pd
 
 from . import __version__
+from .bows import glancing_angle
+from .hydro.sloshing import SHALLOW_RATIO
 from .io import energy_table, penetration_table, timeseries_table, write_table_atomic
 from .errors import ScenarioError
 from .io.schema import attach_units
@@ -29,14 +32,20 @@ class CollsimWarning(UserWarning):
     """A scenario runs, but something in it is outside the model's scope or suspicious."""
 
 
-def preflight(scenario: Scenario) -> list[str]:
-    """Warnings about a valid scenario that the user should know of (printed by the CLI)."""
+def preflight(scenario: Scenario, memo: dict | None = None) -> list[str]:
+    """Warnings about a valid scenario that the user should know of (printed by the CLI).  ``memo``: a
+    dict shared by the cases of a sweep, in which the part that depends on the ships, the environment
+    and the solver only is kept once per set of those (frozen) objects."""
+    objs = (scenario.striking, scenario.struck, scenario.environment, scenario.solver)
+    hit = memo.get(tuple(map(id, objs))) if memo is not None else None
+    if hit is None or not all(map(operator.is_, objs, hit[0])):
+        hit = (objs, *_ship_warnings(scenario))
+        if memo is not None:
+            memo[tuple(map(id, objs))] = hit
+    _, lim, ships = hit
     out = []
     if scenario.collision.angle < 3.2:
         out.append(f"collision.angle = {scenario.collision.angle:g}: degrees are expected; this looks like radians")
-    from .bows import glancing_angle
-
-    lim = glancing_angle(scenario.striking)
     if not lim < scenario.collision.angle < 180.0 - lim:
         out.append(f"collision.angle = {scenario.collision.angle:g}: at this angle the bow meets the side first "
                    f"with a part that is not described (the rim of the bulb, the end of the lines); this bow "
@@ -45,8 +54,12 @@ def preflight(scenario: Scenario) -> list[str]:
     if dt > period / 40:
         out.append(f"solver.time_step = {dt:g} s gives only {period / dt:.0f} steps per contact period "
                    f"({period:.3g} s); results may not be converged")
-    from .hydro.sloshing import SHALLOW_RATIO
+    return out + ships
 
+
+def _ship_warnings(scenario: Scenario) -> tuple[float, list[str]]:
+    """(the striking bow's glancing-angle limit [deg], the warnings on the ships' tanks and sections)."""
+    out = []
     if scenario.solver.sloshing:
         for ship in (scenario.striking, scenario.struck):
             for i, t in enumerate(ship.tanks):
@@ -63,7 +76,7 @@ def preflight(scenario: Scenario) -> list[str]:
                 out.append(f"{ship.key}.sections: the sections displace {vol * rho:.4g} kg, the mass is "
                            f"{ship.mass:.4g} kg ({100 * (vol * rho / ship.mass - 1):+.0f} %); the radiation "
                            f"coefficients follow the sections")
-    return out
+    return glancing_angle(scenario.striking), out
 
 
 @dataclass

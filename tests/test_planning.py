@@ -66,6 +66,65 @@ def test_a_builder_refuses_a_bad_case_like_validation_and_goes_on():
     assert again == good and again.striking is good.striking
 
 
+def test_a_builder_s_collision_only_shortcut_gives_validation_s_scenarios():
+    """Mappings that differ from the previous one in their collision only reuse its sub-objects; any
+    other difference (a ship, a new top-level key, a table dropped) goes the whole way again."""
+    base = collsim.load_scenario(SCENARIOS / "model_scale_wet.toml").to_dict()
+    build = scenario_builder()
+    seq = [apply_overrides(base, {"collision.angle": 70.0}),
+           apply_overrides(base, {"collision.angle": 80.0, "collision.speed": 0.9}),
+           apply_overrides(base, {"collision.angle": 80.0, "striking.mass": 1.05 * base["striking"]["mass"]}),
+           apply_overrides(base, {"collision.eccentricity": 0.1}),
+           {k: v for k, v in apply_overrides(base, {"collision.angle": 75.0}).items() if k != "solver"}]
+    built = [build(d) for d in seq]
+    for d, scn in zip(seq, built):
+        alone = scenario_from_dict(d)
+        assert scn == alone and scn.hash == alone.hash == naive_hash(alone)
+    assert built[1].striking is built[0].striking and built[1].solver is built[0].solver
+    assert built[2].striking is not built[0].striking and built[2].striking.mass != built[0].striking.mass
+    assert built[4].solver == collsim.model.Solver()                 # the dropped table: its defaults
+    with pytest.raises(collsim.ScenarioError) as exc:               # a new top-level key after a shortcut
+        build({**seq[1], "bogus": 1.0})
+    assert exc.value.key == "bogus" and exc.value.rule == "unknown key"
+    with pytest.raises(collsim.ScenarioError) as exc:               # the collision's own keys are checked
+        build(apply_overrides(seq[1], {"collision.spin": 1.0}))
+    assert exc.value.key == "collision.spin"
+    with pytest.raises(collsim.ScenarioError) as exc:               # and the whole scenario's rules
+        build(apply_overrides(seq[1], {"collision.eccentricity": 0.49}))
+    assert exc.value.key == "collision.eccentricity"
+
+
+def test_preflight_with_a_sweep_s_memo_warns_as_for_each_case_alone():
+    """A sweep's preflight keeps the ships' part of the warnings once per set of shared objects: each
+    case still gets its own angle's warning, and a case with another ship that ship's."""
+    from collsim.single import preflight
+
+    base = collsim.load_scenario(SCENARIOS / "model_scale_wet.toml").to_dict()
+    build = scenario_builder()
+    cases = [build(apply_overrides(base, over)) for over in (
+        {"collision.angle": 60.0}, {"collision.angle": 5.0}, {"collision.angle": 60.0, "striking.tanks.0.filling": 0.05},
+        {"collision.angle": 6.0, "striking.tanks.0.filling": 0.05}, {"collision.angle": 60.0})]
+    memo: dict = {}
+    got = [preflight(s, memo) for s in cases]
+    assert got == [preflight(s) for s in cases]
+    assert [len(g) for g in got] == [0, 1, 1, 2, 0]
+    assert "glancing_angle" in got[1][0] and "shallow" in got[2][0] and "glancing_angle" in got[3][0]
+
+
+def test_the_reference_pressure_is_the_largest_of_the_side_s_structure():
+    """The time step's σ_c, read without building the side's structure, is its largest layer pressure."""
+    seen = set()
+    for path in sorted(SCENARIOS.glob("*.toml")):
+        if path.stem.startswith("sweep"):
+            continue
+        scn = collsim.load_scenario(path)
+        side = scn.struck.side
+        seen.add(side.model)
+        for v in (0.0, scn.normal_speed, 5.0):
+            assert side.reference_pressure(v) == max(row[2] for row in side.structure(v).layers)
+    assert seen == {"homogeneous", "layers", "double_hull"}
+
+
 def test_the_scenario_hash_is_the_canonical_json_s_sha256_for_awkward_numbers():
     """The hash writes each case's collision directly (floats by their repr): it must stay the JSON
     encoder's text for the numbers that print oddly — tiny, huge, negative zero, integral."""

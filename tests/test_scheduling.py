@@ -20,28 +20,35 @@ BASE60 = (SCENARIOS / "model_scale_oblique_60.toml").as_posix()
 
 
 @numba.njit(parallel=True)
-def _take_all(n, per_thread):
+def _take_all(n, per_thread, work):
     """Every thread takes values from one counter until n is reached, each writing what it took into its
-    own row (so a value handed out twice shows up twice)."""
+    own row (so a value handed out twice shows up twice), and does ``work`` multiply-adds per value (a
+    race that lasts: a thread started a few milliseconds late on a busy machine still finds values)."""
     nt = numba.get_num_threads()
     taken = np.full((nt, per_thread), -1, dtype=np.int64)
     count = np.zeros(nt, dtype=np.int64)
+    sink = np.zeros(nt)
     counter = np.zeros(1, dtype=np.int64)
     for t in numba.prange(nt):
+        acc = 0.0
         while True:
             i = take_next(counter)
             if i >= n:
                 break
             taken[t, count[t]] = i
             count[t] += 1
-    return taken, count
+            for k in range(work):
+                acc = acc * 0.999999 + 1e-9 * (i + k)
+        sink[t] = acc
+    return taken, count, sink
 
 
 def test_the_atomic_counter_hands_out_every_value_exactly_once():
-    """Two threads (at least) race for 400 000 values: together they took each value once — a plain
-    read-increment-write would hand some out twice and the total would exceed n."""
-    n = 400_000
-    taken, count = _take_all(n, n)
+    """Two threads (at least) race for 200 000 values over about half a second: together they took
+    each value once — a plain read-increment-write would hand some out twice and the total would
+    exceed n."""
+    n = 200_000
+    taken, count, _ = _take_all(n, n, 1000)
     got = np.sort(np.concatenate([taken[t, :count[t]] for t in range(len(count))]))
     assert count.sum() == n
     np.testing.assert_array_equal(got, np.arange(n))

@@ -386,3 +386,21 @@ def test_a_preflight_warning_is_given_once_for_the_sweep_with_its_count(tmp_path
     assert len(glancing) == 1, msgs
     assert glancing[0].startswith("collision.angle = 5:") and "(2 of 4 cases; reported once for the sweep)" in glancing[0]
     assert report.status_counts.get("glancing_angle") == 2
+
+
+def test_a_resumed_sweep_s_report_counts_every_case_of_the_folder(tmp_path):
+    """The report's status counts: the chunks run now counted as they are written, the ones done
+    before read from their parts — together the statuses of the dataset, case for case."""
+    import collsim.runner as runner
+
+    sweep = write_sweep(tmp_path, f'format = 1\nbase = "{BASE60}"\n[sweep]\nmethod = "grid"\nchunk_size = 2\n'
+                                  '[sweep.parameters]\n"collision.angle" = { values = [5, 60, 6, 90, 7, 100] }\n')
+    out = tmp_path / "out"
+    with pytest.warns(CollsimWarning):
+        first = collsim.sweep(sweep, out, progress=False)
+    assert first.status_counts == {"glancing_angle": 3, "ok": 3}
+    runner._part(out, "energy", 1).unlink()                  # chunk 1 (angles 6 and 90) is lost
+    with pytest.warns(CollsimWarning):
+        again = collsim.sweep(sweep, out, resume=True, progress=False)
+    assert again.chunks_run == 1
+    assert again.status_counts == collsim.read_results(out).status.value_counts().to_dict() == first.status_counts

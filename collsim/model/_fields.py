@@ -134,13 +134,18 @@ def _key_fields(cls) -> dict:
     return out
 
 
+#: value types whose declared kind is the type itself (a float of kind float, …): checked fast
+_SCALARS = frozenset((float, int, bool, str))
+
+
 def check(obj) -> None:
     """Type-, finiteness- and rule-check every declared field of a model object."""
     for f in _checked_fields(type(obj)):
         md = f.metadata
         kind = md.get("kind")
         v = getattr(obj, f.name)
-        if kind is float and type(v) is float and math.isfinite(v):     # the common case, checked fast
+        t = type(v)
+        if (t is kind and (t is not float or math.isfinite(v))) if t in _SCALARS else False:   # the common case
             r = md.get("rule")
             if r is None or r(v):
                 continue
@@ -203,20 +208,17 @@ def from_mapping(cls, data: Any, key: str, nested: dict[str, Callable] | None = 
         raise ScenarioError(key, "must be a table", data, f"a TOML table [{key}]")
     nested = nested or {}
     names = _key_fields(cls)
-    unknown = sorted(set(data) - set(names))
-    if unknown:
+    if not names.keys() >= data.keys():
+        unknown = sorted(set(data) - set(names))
         raise ScenarioError(join(key, unknown[0]), "unknown key", None,
                             "one of " + ", ".join(sorted(names)))
     kwargs = {}
     for name, f in names.items():
-        if name in data and name not in nested:         # the common case first: a plain value
-            kwargs[name] = data[name]
-            continue
-        sub = join(key, name)
         if name in data:
             v = data[name]
-            kwargs[name] = nested[name](v, sub) if name in nested else v
+            kwargs[name] = nested[name](v, join(key, name)) if name in nested else v
         elif f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
+            sub = join(key, name)
             if f.metadata.get("kind") == "nested":
                 raise ScenarioError(sub, "missing required table", None, f"a [{sub}] table")
             raise ScenarioError(sub, "missing required key", None, _allowed(f.metadata) or "a table")

@@ -9,6 +9,7 @@ import dataclasses
 import hashlib
 import json
 import math
+import operator
 import tomllib
 from pathlib import Path
 from typing import Any, Callable
@@ -111,45 +112,12 @@ class Scenario:
 
     def __post_init__(self):
         check(self)
-        a, b, env = self.striking, self.struck, self.environment
-        if a.bow is None:
-            raise ScenarioError("striking.bow", "missing required table", None, "a [striking.bow] table")
-        if b.side is None:
-            raise ScenarioError("struck.side", "missing required table", None, "a [struck.side] table")
-        if b.bow is not None:
-            raise ScenarioError("struck.bow", "the struck ship has no bow in this model", None, "omit it")
-        if b.side.double_hull is not None:
-            _check_double_hull(b)
-        if a.side is not None:
-            raise ScenarioError("striking.side", "the striking ship's bow is rigid; only [struck.side] is used", None,
-                                "omit it")
-        if a.hull_girder is not None:
-            raise ScenarioError("striking.hull_girder", "only the struck ship's girder is modelled", None, "omit it")
-        for ship in (a, b):
-            cb = ship.mass / (env.water_density * ship.length * ship.breadth * ship.draught)
-            if not 0.3 <= cb <= 1.0:
-                raise ScenarioError(f"{ship.key}.mass", "mass and main dimensions give a non-physical block "
-                                    f"coefficient m/(ρLBT) = {cb:.3f}", ship.mass, "0.3 <= m/(ρ L B T) <= 1")
-            water = sum(t.water_mass(env.water_density) for t in ship.tanks)
-            if water >= ship.mass:
-                raise ScenarioError(f"{ship.key}.tanks", "water in the tanks weighs more than the ship",
-                                    water, f"< mass = {ship.mass:g} kg")
-        half = 0.5 * b.side.parallel_midbody
+        _check_ships(self)
+        half = 0.5 * self.struck.side.parallel_midbody
         if abs(self.collision.eccentricity) > half:
             raise ScenarioError("collision.eccentricity", "contact point off the struck ship's parallel side",
                                 self.collision.eccentricity,
                                 f"|eccentricity| <= struck.side.parallel_midbody/2 = {half:g}")
-        z_tip_b = a.bow.tip[1] - a.draught + b.draught if a.bow.has_bulb else None  # tip height above B's keel
-        if z_tip_b is None:
-            lo, hi = (w.z - a.draught + b.draught for w in (a.bow.waterlines[0], a.bow.waterlines[-1]))
-            if hi <= 0.0 or lo >= b.depth:
-                raise ScenarioError("striking.bow.waterlines", "the bow's waterlines miss the struck ship's side "
-                                    f"(they span {lo:g} to {hi:g} m above B's keel)", [lo, hi],
-                                    f"an overlap with 0 to {b.depth:g} m above B's keel")
-        elif not 0.0 < z_tip_b < b.depth:
-            raise ScenarioError("striking.bow.tip", "bulb tip misses the struck ship's side (its height above "
-                                f"B's keel is {z_tip_b:g} m)", a.bow.tip, f"tip z between {a.draught - b.draught:g} and "
-                                f"{a.draught - b.draught + b.depth:g} m above A's keel")
         dt = self.time_step
         period = self.contact_period
         if dt > period / 10.0:
@@ -230,10 +198,63 @@ class Scenario:
         return scenario_from_dict(apply_overrides(self.to_dict(), overrides))
 
 
+#: the (striking, struck, environment) objects whose case-independent checks passed (cases of a
+#: sweep share them: each triple is checked once)
+_SHIPS_CHECKED: dict[tuple[int, int, int], tuple] = {}
+
+
+def _check_ships(scn) -> None:
+    """The checks of a scenario that depend on its ships and environment only (the tables a ship needs,
+    the block coefficient, the tanks' water, the bulb's height on the side), once per triple of
+    objects — they are frozen, so the same objects pass the same checks."""
+    a, b, env = objs = scn.striking, scn.struck, scn.environment
+    ident = (id(a), id(b), id(env))
+    hit = _SHIPS_CHECKED.get(ident)
+    if hit is not None and hit[0] is a and hit[1] is b and hit[2] is env:
+        return
+    if a.bow is None:
+        raise ScenarioError("striking.bow", "missing required table", None, "a [striking.bow] table")
+    if b.side is None:
+        raise ScenarioError("struck.side", "missing required table", None, "a [struck.side] table")
+    if b.bow is not None:
+        raise ScenarioError("struck.bow", "the struck ship has no bow in this model", None, "omit it")
+    if b.side.double_hull is not None:
+        _check_double_hull(b)
+    if a.side is not None:
+        raise ScenarioError("striking.side", "the striking ship's bow is rigid; only [struck.side] is used", None,
+                            "omit it")
+    if a.hull_girder is not None:
+        raise ScenarioError("striking.hull_girder", "only the struck ship's girder is modelled", None, "omit it")
+    for ship in (a, b):
+        cb = ship.mass / (env.water_density * ship.length * ship.breadth * ship.draught)
+        if not 0.3 <= cb <= 1.0:
+            raise ScenarioError(f"{ship.key}.mass", "mass and main dimensions give a non-physical block "
+                                f"coefficient m/(ρLBT) = {cb:.3f}", ship.mass, "0.3 <= m/(ρ L B T) <= 1")
+        water = sum(t.water_mass(env.water_density) for t in ship.tanks)
+        if water >= ship.mass:
+            raise ScenarioError(f"{ship.key}.tanks", "water in the tanks weighs more than the ship",
+                                water, f"< mass = {ship.mass:g} kg")
+    z_tip_b = a.bow.tip[1] - a.draught + b.draught if a.bow.has_bulb else None  # tip height above B's keel
+    if z_tip_b is None:
+        lo, hi = (w.z - a.draught + b.draught for w in (a.bow.waterlines[0], a.bow.waterlines[-1]))
+        if hi <= 0.0 or lo >= b.depth:
+            raise ScenarioError("striking.bow.waterlines", "the bow's waterlines miss the struck ship's side "
+                                f"(they span {lo:g} to {hi:g} m above B's keel)", [lo, hi],
+                                f"an overlap with 0 to {b.depth:g} m above B's keel")
+    elif not 0.0 < z_tip_b < b.depth:
+        raise ScenarioError("striking.bow.tip", "bulb tip misses the struck ship's side (its height above "
+                            f"B's keel is {z_tip_b:g} m)", a.bow.tip, f"tip z between {a.draught - b.draught:g} and "
+                            f"{a.draught - b.draught + b.depth:g} m above A's keel")
+    if len(_SHIPS_CHECKED) < 1024:                # holding the objects keeps their ids from being reused
+        _SHIPS_CHECKED[ident] = objs
+
+
 _JSON_CACHE: dict[int, tuple[Any, str]] = {}
 #: json.dumps(…, sort_keys=True, separators=(",", ":")) without building an encoder per call
 _COMPACT = json.JSONEncoder(sort_keys=True, separators=(",", ":"))
 _TAIL_CACHE: dict[tuple, tuple[tuple, str]] = {}
+#: the objects and the text of the last tail asked for
+_LAST_TAIL: list = [None, ""]
 #: the canonical form's keys after "collision", in their sorted order
 _TAIL_KEYS = ("environment", "format", "name", "solver", "striking", "struck")
 
@@ -241,14 +262,19 @@ _TAIL_KEYS = ("environment", "format", "name", "solver", "striking", "struck")
 def _hash_tail(scn) -> str:
     """The canonical JSON of a scenario's keys after "collision" (without braces), cached for the cases
     of a sweep that share them as objects (a sweep that varies the collision has one tail)."""
-    objs = tuple(getattr(scn, k) for k in _TAIL_KEYS)
+    objs = (scn.environment, scn.format, scn.name, scn.solver, scn.striking, scn.struck)   # _TAIL_KEYS' order
+    last = _LAST_TAIL[0]
+    if last is not None and all(map(operator.is_, objs, last)):     # the previous case's, as a sweep goes
+        return _LAST_TAIL[1]
     ident = tuple(map(id, objs))
     hit = _TAIL_CACHE.get(ident)
-    if hit is not None and all(a is b for a, b in zip(hit[0], objs)):
-        return hit[1]
-    text = ",".join(f'"{k}":' + _canonical_json(v) for k, v in zip(_TAIL_KEYS, objs))
-    if len(_TAIL_CACHE) < 1024:
-        _TAIL_CACHE[ident] = (objs, text)
+    if hit is not None and all(map(operator.is_, objs, hit[0])):
+        text = hit[1]
+    else:
+        text = ",".join(f'"{k}":' + _canonical_json(v) for k, v in zip(_TAIL_KEYS, objs))
+        if len(_TAIL_CACHE) < 1024:
+            _TAIL_CACHE[ident] = (objs, text)
+    _LAST_TAIL[:] = objs, text
     return text
 
 
@@ -261,18 +287,18 @@ def _scalar_json(v) -> str:
     return json.dumps(v)
 
 
-_FLAT: dict[type, tuple[str, ...] | None] = {}
+_FLAT: dict[type, tuple[tuple[str, str], ...] | None] = {}
 
 
-def _flat_names(cls) -> tuple[str, ...] | None:
-    """The sorted field names of a model class whose fields are all scalars (float, int, bool, str:
-    its canonical JSON is written directly), else None."""
+def _flat_names(cls) -> tuple[tuple[str, str], ...] | None:
+    """(name, '"name":') of the sorted fields of a model class whose fields are all scalars (float,
+    int, bool, str: its canonical JSON is written directly), else None."""
     if cls not in _FLAT:
         fields = _key_fields(cls).values()
         flat = (not hasattr(cls, "mapping_fields")
                 and all(f.metadata.get("kind") in (float, int, bool, str) and not f.metadata.get("omit_default")
                         for f in fields))
-        _FLAT[cls] = tuple(sorted(f.name for f in fields)) if flat else None
+        _FLAT[cls] = tuple((n, f'"{n}":') for n in sorted(f.name for f in fields)) if flat else None
     return _FLAT[cls]
 
 
@@ -282,9 +308,10 @@ def _canonical_json(obj) -> str:
     collision) written directly."""
     if isinstance(obj, (str, int, float)) or obj is None:
         return _scalar_json(obj)        # a scalar's JSON does not depend on sort_keys or the separators
-    flat = _flat_names(type(obj)) if dataclasses.is_dataclass(obj) else None
+    cls = type(obj)
+    flat = _FLAT[cls] if cls in _FLAT else _flat_names(cls) if dataclasses.is_dataclass(obj) else None
     if flat is not None:
-        return "{" + ",".join(f'"{n}":' + _scalar_json(getattr(obj, n)) for n in flat) + "}"
+        return "{" + ",".join([p + _scalar_json(getattr(obj, n)) for n, p in flat]) + "}"
     hit = _JSON_CACHE.get(id(obj))
     if hit is not None and hit[0] is obj:
         return hit[1]
@@ -387,8 +414,20 @@ def scenario_builder() -> Callable[[dict], Scenario]:
     nested = {name: by_identity(name, build) for name, build in _NESTED.items() if name != "collision"}
     nested["collision"] = lambda value, key: _NESTED["collision"](_strip_none(value), key)
 
+    fields = [f.name for f in dataclasses.fields(Scenario) if f.init and f.name not in ("key", "collision")]
+    last: list = [None, None]          # the previous mapping (its top-level values) and its scenario's fields
+
     def build(data: dict) -> Scenario:
-        return _from_stripped({k: v for k, v in data.items() if v is not None}, nested)
+        d = {k: v for k, v in data.items() if v is not None}
+        prev, kw = last
+        if (prev is not None and "collision" in d and d.keys() == prev.keys()
+                and all(v is prev[k] for k, v in d.items() if k != "collision")):
+            # the common case of a sweep: only the collision differs from the previous mapping, whose
+            # keys passed — its sub-objects (defaults included) are this one's
+            return Scenario(key="", collision=nested["collision"](d["collision"], "collision"), **kw)
+        scn = _from_stripped(d, nested)
+        last[:] = d, {n: getattr(scn, n) for n in fields}
+        return scn
     return build
 
 

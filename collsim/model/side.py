@@ -286,4 +286,8 @@ class Side:
     def reference_pressure(self, normal_speed: float = 0.0) -> float:
         """σ_c of a homogeneous side, the largest layer pressure of another [Pa] (the stiffest the side can
         be: time-step and grid sizing)."""
+        if self.model == "homogeneous":                 # every case's time step asks: no Structure built
+            return self.crushing_strength
+        if self.model == "layers":
+            return max(layer.pressure for layer in self.layers)
         return self.structure(normal_speed).reference_pressure
