@@ -205,8 +205,7 @@ def decoupled_columns(scenarios, out: np.ndarray | None = None) -> dict[str, np.
     ev = np.full((len(scenarios), 3), np.nan)
     if out is not None:
         for i, s in enumerate(scenarios):
-            if s.struck.side.double_hull is not None:   # NaN for the other sides
-                ev[i] = energy_volume(s, out[i])
+            ev[i] = energy_volume(s, out[i])
     cols["destroyed_steel_volume"], cols["minorsky_volume_energy"], cols["pedersen_zhang_energy"] = ev.T
     return cols
 

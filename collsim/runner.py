@@ -562,10 +562,11 @@ def _warn_once(pl: Plan, first_chunk: bool = False):
     sweep's first chunk, which the counts then say."""
     import warnings
 
+    from .model._fields import IdentityMemo
     from .single import CollsimWarning, preflight
 
     first: dict[str, list] = {}
-    memo: dict = {}                                      # the ships' part once per set of shared objects
+    memo = IdentityMemo()                                # the ships' part once per set of shared objects
     for scn in pl.scenarios:
         for msg in preflight(scn, memo):
             head, _, rest = msg.partition(":")

@@ -7,7 +7,6 @@
 from __future__ import annotations
 
 import math
-import operator
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,6 +23,7 @@ from .io.schema import attach_units
 from .kernels import layout as L
 from .kernels.layout import MEMBER_TYPES
 from .model import Scenario
+from .model._fields import IdentityMemo
 from .decoupled import decoupled_columns
 from .pack import n_steps, pack_batch
 
@@ -32,17 +32,13 @@ class CollsimWarning(UserWarning):
     """A scenario runs, but something in it is outside the model's scope or suspicious."""
 
 
-def preflight(scenario: Scenario, memo: dict | None = None) -> list[str]:
-    """Warnings about a valid scenario that the user should know of (printed by the CLI).  ``memo``: a
-    dict shared by the cases of a sweep, in which the part that depends on the ships, the environment
-    and the solver only is kept once per set of those (frozen) objects."""
+def preflight(scenario: Scenario, memo: IdentityMemo | None = None) -> list[str]:
+    """Warnings about a valid scenario that the user should know of (printed by the CLI).  ``memo``:
+    shared by the cases of a sweep, it keeps the part that depends on the ships, the environment and
+    the solver only once per set of those (frozen) objects."""
     objs = (scenario.striking, scenario.struck, scenario.environment, scenario.solver)
-    hit = memo.get(tuple(map(id, objs))) if memo is not None else None
-    if hit is None or not all(map(operator.is_, objs, hit[0])):
-        hit = (objs, *_ship_warnings(scenario))
-        if memo is not None:
-            memo[tuple(map(id, objs))] = hit
-    _, lim, ships = hit
+    lim, ships = (memo.get(objs, lambda: _ship_warnings(scenario)) if memo is not None
+                  else _ship_warnings(scenario))
     out = []
     if scenario.collision.angle < 3.2:
         out.append(f"collision.angle = {scenario.collision.angle:g}: degrees are expected; this looks like radians")

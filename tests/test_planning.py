@@ -97,6 +97,7 @@ def test_a_builder_s_collision_only_shortcut_gives_validation_s_scenarios():
 def test_preflight_with_a_sweep_s_memo_warns_as_for_each_case_alone():
     """A sweep's preflight keeps the ships' part of the warnings once per set of shared objects: each
     case still gets its own angle's warning, and a case with another ship that ship's."""
+    from collsim.model._fields import IdentityMemo
     from collsim.single import preflight
 
     base = collsim.load_scenario(SCENARIOS / "model_scale_wet.toml").to_dict()
@@ -104,7 +105,7 @@ def test_preflight_with_a_sweep_s_memo_warns_as_for_each_case_alone():
     cases = [build(apply_overrides(base, over)) for over in (
         {"collision.angle": 60.0}, {"collision.angle": 5.0}, {"collision.angle": 60.0, "striking.tanks.0.filling": 0.05},
         {"collision.angle": 6.0, "striking.tanks.0.filling": 0.05}, {"collision.angle": 60.0})]
-    memo: dict = {}
+    memo = IdentityMemo()
     got = [preflight(s, memo) for s in cases]
     assert got == [preflight(s) for s in cases]
     assert [len(g) for g in got] == [0, 1, 1, 2, 0]

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import operator
 from typing import Any, Callable
 
 from ..errors import ScenarioError
@@ -69,6 +70,27 @@ def cachefield():
     """A frozen object's memo of its derived values (a dict filled on first use): like the key path it
     is no key of the file (kind "key": outside the checks, the mapping, equality and hashing)."""
     return dataclasses.field(default_factory=dict, init=False, compare=False, repr=False, metadata=dict(kind="key"))
+
+
+class IdentityMemo:
+    """Values kept per tuple of objects and found again by identity: the frozen model objects that the
+    cases of a sweep share give the same value every time.  The memo holds the objects (so that their
+    ids cannot pass to other objects) and at most ``size`` of them; beyond that, values are computed
+    each time.  A computation that raises stores nothing."""
+
+    def __init__(self, size: int = 1024):
+        self._values: dict[tuple, tuple] = {}
+        self._size = size
+
+    def get(self, objs: tuple, compute: Callable[[], Any]) -> Any:
+        key = tuple(map(id, objs))
+        hit = self._values.get(key)
+        if hit is not None and all(map(operator.is_, objs, hit[0])):
+            return hit[1]
+        value = compute()
+        if len(self._values) < self._size:
+            self._values[key] = (objs, value)
+        return value
 
 
 def derived(fn):
@@ -145,7 +167,7 @@ def check(obj) -> None:
         kind = md.get("kind")
         v = getattr(obj, f.name)
         t = type(v)
-        if (t is kind and (t is not float or math.isfinite(v))) if t in _SCALARS else False:   # the common case
+        if t is kind and t in _SCALARS and (t is not float or math.isfinite(v)):   # the common case, checked fast
             r = md.get("rule")
             if r is None or r(v):
                 continue

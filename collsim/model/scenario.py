@@ -9,13 +9,12 @@ import dataclasses
 import hashlib
 import json
 import math
-import operator
 import tomllib
 from pathlib import Path
 from typing import Any, Callable
 
 from ..errors import ScenarioError, ScenarioFileError
-from ._fields import (MODEL, Rule, _key_fields, cachefield, check, derived, fld, from_mapping, keyfield, one_of,
+from ._fields import (MODEL, IdentityMemo, Rule, _key_fields, cachefield, check, derived, fld, from_mapping, keyfield, one_of,
                       open_, positive, to_mapping)
 from .ship import Bow, HullGirder, Ship, build_tanks, build_waterlines
 from .side import DoubleHull, Side, build_layers
@@ -199,19 +198,19 @@ class Scenario:
 
 
 #: the (striking, struck, environment) objects whose case-independent checks passed (cases of a
-#: sweep share them: each triple is checked once)
-_SHIPS_CHECKED: dict[tuple[int, int, int], tuple] = {}
+#: sweep share them: each set is checked once)
+_SHIPS_CHECKED = IdentityMemo()
 
 
 def _check_ships(scn) -> None:
     """The checks of a scenario that depend on its ships and environment only (the tables a ship needs,
-    the block coefficient, the tanks' water, the bulb's height on the side), once per triple of
-    objects — they are frozen, so the same objects pass the same checks."""
-    a, b, env = objs = scn.striking, scn.struck, scn.environment
-    ident = (id(a), id(b), id(env))
-    hit = _SHIPS_CHECKED.get(ident)
-    if hit is not None and hit[0] is a and hit[1] is b and hit[2] is env:
-        return
+    the block coefficient, the tanks' water, the bulb's height on the side), once per set of objects —
+    they are frozen, so the same objects pass the same checks."""
+    a, b, env = scn.striking, scn.struck, scn.environment
+    _SHIPS_CHECKED.get((a, b, env), lambda: _ship_checks(a, b, env))
+
+
+def _ship_checks(a, b, env) -> bool:
     if a.bow is None:
         raise ScenarioError("striking.bow", "missing required table", None, "a [striking.bow] table")
     if b.side is None:
@@ -245,16 +244,13 @@ def _check_ships(scn) -> None:
         raise ScenarioError("striking.bow.tip", "bulb tip misses the struck ship's side (its height above "
                             f"B's keel is {z_tip_b:g} m)", a.bow.tip, f"tip z between {a.draught - b.draught:g} and "
                             f"{a.draught - b.draught + b.depth:g} m above A's keel")
-    if len(_SHIPS_CHECKED) < 1024:                # holding the objects keeps their ids from being reused
-        _SHIPS_CHECKED[ident] = objs
+    return True
 
 
 _JSON_CACHE: dict[int, tuple[Any, str]] = {}
 #: json.dumps(…, sort_keys=True, separators=(",", ":")) without building an encoder per call
 _COMPACT = json.JSONEncoder(sort_keys=True, separators=(",", ":"))
-_TAIL_CACHE: dict[tuple, tuple[tuple, str]] = {}
-#: the objects and the text of the last tail asked for
-_LAST_TAIL: list = [None, ""]
+_TAILS = IdentityMemo()
 #: the canonical form's keys after "collision", in their sorted order
 _TAIL_KEYS = ("environment", "format", "name", "solver", "striking", "struck")
 
@@ -262,20 +258,8 @@ _TAIL_KEYS = ("environment", "format", "name", "solver", "striking", "struck")
 def _hash_tail(scn) -> str:
     """The canonical JSON of a scenario's keys after "collision" (without braces), cached for the cases
     of a sweep that share them as objects (a sweep that varies the collision has one tail)."""
-    objs = (scn.environment, scn.format, scn.name, scn.solver, scn.striking, scn.struck)   # _TAIL_KEYS' order
-    last = _LAST_TAIL[0]
-    if last is not None and all(map(operator.is_, objs, last)):     # the previous case's, as a sweep goes
-        return _LAST_TAIL[1]
-    ident = tuple(map(id, objs))
-    hit = _TAIL_CACHE.get(ident)
-    if hit is not None and all(map(operator.is_, objs, hit[0])):
-        text = hit[1]
-    else:
-        text = ",".join(f'"{k}":' + _canonical_json(v) for k, v in zip(_TAIL_KEYS, objs))
-        if len(_TAIL_CACHE) < 1024:
-            _TAIL_CACHE[ident] = (objs, text)
-    _LAST_TAIL[:] = objs, text
-    return text
+    objs = tuple(getattr(scn, k) for k in _TAIL_KEYS)
+    return _TAILS.get(objs, lambda: ",".join(f'"{k}":' + _canonical_json(v) for k, v in zip(_TAIL_KEYS, objs)))
 
 
 def _scalar_json(v) -> str:
