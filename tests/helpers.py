@@ -74,7 +74,7 @@ class ContactHarness:
         self.held = np.zeros(L.N_HELD)
         self.diag = np.zeros(L.N_DIAG)
         self.Rs = np.zeros((L.N_ROT, 3, 3))
-        self.cs = contact_scratch(self.sa, self.bw)
+        self.cs = contact_scratch(self.sa, self.bw, nu)
         self.beta = self.cp[L.CP_ANGLE]
         self.axis = np.array([math.cos(self.beta), -math.sin(self.beta), 0.0])   # A's x axis, inertial = B frame
 

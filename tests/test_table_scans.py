@@ -94,18 +94,25 @@ def frame(rng, tab, n):
 
 
 def naive_footprint(tab, cs, gg, RBA):
-    """Every cell's bound (the kernel's formula), the passing cells' corners' (u, w), grid_box."""
+    """Every cell's bound (the kernel's formula); each passing cell's own four corners' (u, w), widened
+    and put on the grid as the kernel's _cell_box does; the rows' column ranges their union, the box
+    their bounding box."""
     n, d_off = cs[L.CS_NA:L.CS_NA + 3], cs[L.CS_DOFF]
     q0, e1, e2 = cs[L.CS_Q0:L.CS_Q0 + 3], cs[L.CS_E1:L.CS_E1 + 3], cs[L.CS_E2:L.CS_E2 + 3]
     y = np.arange(tab.ny) * tab.hy
     z = tab.z0 + np.arange(tab.nz) * tab.hz
-    u, w, overrun = [], [], False
+    step = (abs(e1[0]) + abs(e2[0])) * tab.slope_max * max(tab.hy, tab.hz)
+    du, u0 = gg[L.GG_DU], gg[L.GG_U0]
+    nu, nw = int(gg[L.GG_NU]), int(gg[L.GG_NW])
+    rows = {}
+    overrun = False
     for i in range(tab.nz - 1):
         for j in range(tab.ny - 1):
             for sgn in (1.0, -1.0):
                 top = n[0] * (tab.x_ref - tab.cell_min[i, j]) + max(n[2] * z[i], n[2] * z[i + 1]) + d_off
                 if top + max(n[1] * sgn * y[j], n[1] * sgn * y[j + 1]) <= 0.0:
                     continue
+                u, w = [], []
                 for ci in range(2):
                     for cj in range(2):
                         p = np.array([tab.x_ref - tab.F[i + ci, j + cj], sgn * y[j + cj], z[i + ci]])
@@ -114,15 +121,24 @@ def naive_footprint(tab, cs, gg, RBA):
                         if tab.M[i + ci, j + cj] < 0.0 and n @ p + d_off > 0.0:
                             pz = RBA[2] @ p + cs[L.CS_T + 2]
                             overrun |= bool(gg[L.GG_Z_KEEL] <= pz <= gg[L.GG_Z_DECK])
-    if not u:
-        return (0, 0, 0, 0, False, False)
-    step = (abs(e1[0]) + abs(e2[0])) * tab.slope_max * max(tab.hy, tab.hz)
-    du, u0 = gg[L.GG_DU], gg[L.GG_U0]
-    return (math.floor((min(u) - step - u0) / du) - 1, math.ceil((max(u) + step - u0) / du) + 1,
-            math.floor((min(w) - step - u0) / du) - 1, math.ceil((max(w) + step - u0) / du) + 1, False, overrun)
+                ia = math.floor((min(u) - step - u0) * (1.0 / du)) - 1
+                ib = math.ceil((max(u) + step - u0) * (1.0 / du)) + 1
+                ja = math.floor((min(w) - step - u0) * (1.0 / du)) - 1
+                jb = math.ceil((max(w) + step - u0) * (1.0 / du)) + 1
+                assert 0 <= ia and ib <= nu and 0 <= ja and jb <= nw       # the test's grid clips nothing
+                for r in range(ia, ib):
+                    lo, hi = rows.get(r, (nw, 0))
+                    rows[r] = (min(lo, ja), max(hi, jb))
+    if not rows:
+        return (0, 0, 0, 0, False, False), rows
+    box = (min(rows), max(rows) + 1, min(lo for lo, _ in rows.values()), max(hi for _, hi in rows.values()))
+    return box + (False, overrun), rows
 
 
 def test_the_footprint_is_the_full_scans_and_holds_every_point_in_the_side(table):
+    """The box and the rows' column ranges are the naive scan's; every sampled front point in the side
+    lies in its row's range (and so in the box); the ranges leave out part of the box (the contact is
+    not a rectangle in the grid), which is what they are for."""
     tab, rows = table
     rng = np.random.default_rng(11)
     c, s = math.cos(0.2), math.sin(0.2)
@@ -134,16 +150,27 @@ def test_the_footprint_is_the_full_scans_and_holds_every_point_in_the_side(table
     F = tab.evaluate(Y, Z)[0]
     pts = np.stack([tab.x_ref - F, Y, Z], axis=-1)
     overruns = 0
+    left_out = 0
     for n in normals(rng, 24):
         cs, gg = frame(rng, tab, n)
-        box = tuple(table_footprint(rows, 0, gg, RBA, cs))
-        assert box == naive_footprint(tab, cs, gg, RBA)
+        ranges = np.full(2 * int(gg[L.GG_NU]), -7.0)
+        box = tuple(table_footprint(rows, 0, gg, RBA, cs, ranges))
+        want, want_rows = naive_footprint(tab, cs, gg, RBA)
+        assert box == want
+        got_rows = {r: (int(ranges[2 * r]), int(ranges[2 * r + 1])) for r in range(int(gg[L.GG_NU]))
+                    if ranges[2 * r + 1] > ranges[2 * r]}
+        assert got_rows == want_rows
+        assert all(ranges[2 * r] == gg[L.GG_NW] and ranges[2 * r + 1] == 0.0
+                   for r in range(int(gg[L.GG_NU])) if r not in want_rows)
         overruns += box[5]
         inside = pts @ n + cs[L.CS_DOFF] > 0.0
         assert inside.any()
         q = pts[inside] - cs[L.CS_Q0:L.CS_Q0 + 3]
-        iu = np.floor((q @ cs[L.CS_E1:L.CS_E1 + 3] - gg[L.GG_U0]) / gg[L.GG_DU])
-        iw = np.floor((q @ cs[L.CS_E2:L.CS_E2 + 3] - gg[L.GG_W0]) / gg[L.GG_DW])
+        iu = np.floor((q @ cs[L.CS_E1:L.CS_E1 + 3] - gg[L.GG_U0]) / gg[L.GG_DU]).astype(int)
+        iw = np.floor((q @ cs[L.CS_E2:L.CS_E2 + 3] - gg[L.GG_W0]) / gg[L.GG_DW]).astype(int)
         assert box[0] <= iu.min() and iu.max() < box[1] and box[2] <= iw.min() and iw.max() < box[3]
+        assert np.all(ranges[2 * iu] <= iw) and np.all(iw < ranges[2 * iu + 1])
+        left_out += (box[1] - box[0]) * (box[3] - box[2]) - sum(hi - lo for lo, hi in want_rows.values())
+    assert left_out > 0
     if tab.M.min() < 0.0:                       # the bulb-and-stem table has undescribed nodes: overruns seen
         assert 0 < overruns < 24

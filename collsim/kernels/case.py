@@ -628,15 +628,17 @@ def new_tracker():
 
 
 @jit
-def contact_scratch(sa, bw):
+def contact_scratch(sa, bw, nu):
     """The contact scratch of one case (CS_* slots), with a table bow's front table copied behind them
-    from CS_TABLE (its block of the bow table, ``collsim.kernels.fronts``)."""
+    from CS_TABLE (its block of the bow table, ``collsim.kernels.fronts``) and, behind the table, the
+    column range of each of the crush grid's ``nu`` rows that can be in contact
+    (``fronts.table_footprint``)."""
     if sa[SH_BOW_SHAPE] != BOW_TABLE:
         return np.zeros(N_CS)
     o = int(sa[SH_BOW_TAB])
     n = table_size(bw, o)
-    cs = np.zeros(N_CS + n)
-    cs[N_CS:] = bw[o:o + n]
+    cs = np.zeros(N_CS + n + 2 * nu)
+    cs[N_CS:N_CS + n] = bw[o:o + n]
     return cs
 
 
@@ -658,7 +660,7 @@ def simulate_case(sa, sb, cp, osc, mem, ss, bw, out, path, ts):
     nu, nw = grid_geometry(sa, sb, cp, gg)
     grid = np.full((nu, nw, N_GRID_FIELDS), VIRGIN)      # [..., 0] the crushed depth, [..., 1] the crushed part of the section
     grid[:, :, GR_SECTION] = 0.0
-    cs = contact_scratch(sa, bw)
+    cs = contact_scratch(sa, bw, nu)
     ws = (gg, grid, np.zeros(N_HELD), np.zeros(N_DIAG), np.zeros((N_ROT, 3, 3)), cs, np.zeros(N_WK))
     case = (sa, sb, cp, osc, ss)
     hist = np.empty((n_max + 1, 4))

@@ -15,8 +15,8 @@ bulb's axis at t = 0 (``d0``) and laid out on the plane normal to it::
           ^        column (u, w): the line  p(s) = o + u·e1 + w·e2 + s·d0   (B frame)
           |  +--+--+--+--+
           |  |  |##|##|  |      ## = columns under the bulb's current footprint
-          |  +--+--+--+--+           (only the bounding box of the immersed cap is visited)
-          |  |##|##|##|##|
+          |  +--+--+--+--+           (a paraboloid visits the bounding box of its immersed cap,
+          |  |##|##|##|##|            a table bow each row's range: ``fronts.table_footprint``)
           +-----------------> e1        grid[i, j, GR_DEPTH] = deepest depth (normal to the side) that the
                                         bulb's front face ever reached in column (i, j);
                                         grid[i, j, GR_SECTION] = the part of the column's section crushed
@@ -80,14 +80,15 @@ from .complementary import mode_shape
 from .sides import (cell_half_extents, cumulative_pressure, depth_share, has_members, layer_p, layer_pressure, layer_volumes,
                     mean_pressure,
                     member_pressure, rupture_begin, rupture_end)
-from .fronts import edge_fraction, face_point_table, grid_box, table_deepest, table_footprint, table_heights
+from .fronts import (edge_fraction, face_point_table, grid_box, table_deepest, table_footprint, table_heights,
+                     table_size)
 from .layout import (BOW_TABLE, GR_DEPTH, GR_SECTION, BT_XREF, CS_BEYOND, CS_DOFF, CS_TABLE, CS_PEN, SH_BOW_SHAPE, N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
                      CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VISITED,
                      CD_VN, CP_BREACH_OUTER, CP_DT, CP_LAYERS, CP_MEMBER_W, CP_MIDPOINT_CONTACT, CP_MU,
                      CS_LAYER_TMP, CS_LAYER_V0, MAX_LAYERS, CP_SIGMA, CP_SPEED, CP_SPRINGBACK, CS_ACTIVE, CS_ALPHA, CS_CF, CS_CM,
                      CS_COSA, CS_D0, CS_DA, CS_RUPTURED, CS_DEPTH_O, CS_DN, CS_E1, CS_E2, CS_F, CS_FF, CS_FM, CS_M, CS_NA,
                      CS_NCX, CS_H11, CS_H22, CS_IA2, CS_IB2, CS_NE1, CS_NE2, CS_NSUM, CS_OB, CS_Q0, CS_QM, CS_RABT, CS_RHO, CS_RM, CS_T, CS_U0,
-                     CS_VB, CS_W, CS_XMAX, CS_XMIN, CS_ZMAX, CS_ZMIN, GG_D0, GG_DU, GG_DW, GG_E1, GG_E2, GG_N,
+                     CS_VB, CS_W, CS_XMAX, CS_XMIN, CS_ZMAX, CS_ZMIN, GG_D0, GG_DU, GG_DW, GG_NU, GG_E1, GG_E2, GG_N,
                      GG_O, GG_PHI_C, GG_PLANE, GG_U0, GG_W0, GG_Z_DECK, GG_Z_KEEL, HF_CONTACT_A,
                      HF_CONTACT_B, HF_CRUSH_A, HF_CRUSH_B, HF_FRICTION_A, HF_FRICTION_B, HF_VREG, R_A, R_B, R_BA,
                      SH_BEAM_L, SH_BEAM_ON, SH_BEAM_X0, SH_BOW_A, SH_BOW_B, SH_BOW_C, SH_BOW_LEN, SH_KG, SH_LCG,
@@ -780,8 +781,12 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, cp, tabl
     active = 0
     beyond = 0
     xmin, xmax, zmin, zmax = math.inf, -math.inf, math.inf, -math.inf
+    o_r = CS_TABLE + table_size(bw, CS_TABLE) if table else 0
     for i in range(i0, i1):
-        for j in range(j0, j1):
+        ja, jb = j0, j1
+        if table:                                 # the row's columns that can be in contact (table_footprint)
+            ja, jb = max(j0, int(cs[o_r + 2 * i])), min(j1, int(cs[o_r + 2 * i + 1]))
+        for j in range(ja, jb):
             (found, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz,
              hzz, dz_lo, dz_hi, dm, eps, edge) = column_element(i, j, fr, bw, cp, table, layered)
             if not found:
@@ -888,7 +893,9 @@ def contact_eval(y, case, ws, update):
     visited = 0
     i0 = i1 = j0 = j1 = 0
     if sa[SH_BOW_SHAPE] == BOW_TABLE:
-        i0, i1, j0, j1, grid_out, overrun = table_footprint(cs, CS_TABLE, gg, Rs[R_BA], cs)
+        o_r = CS_TABLE + table_size(cs, CS_TABLE)
+        i0, i1, j0, j1, grid_out, overrun = table_footprint(cs, CS_TABLE, gg, Rs[R_BA], cs,
+                                                            cs[o_r:o_r + 2 * int(gg[GG_NU])])
     else:
         rstar = immersed_radius(sa, cs)
         if rstar > 0.0:
@@ -901,7 +908,11 @@ def contact_eval(y, case, ws, update):
         if first:                                  # no record yet: the volumes before this update
             layer_volumes(gg, grid, cp, cs, CS_LAYER_V0)
     if i1 > i0 and j1 > j0:
-        visited = (i1 - i0) * (j1 - j0)
+        if sa[SH_BOW_SHAPE] == BOW_TABLE:           # the rows' own column ranges (table_footprint)
+            for i in range(i0, i1):
+                visited += max(int(cs[o_r + 2 * i + 1]) - int(cs[o_r + 2 * i]), 0)
+        else:
+            visited = (i1 - i0) * (j1 - j0)
         fr = load_frame(sa, sb, cp, gg, cs)
         integrate_columns(i0, i1, j0, j1, grid, update, vreg, fr, cs, cp, sa[SH_BOW_SHAPE] == BOW_TABLE,
                           cp[CP_LAYERS] > 0.0)

@@ -301,20 +301,37 @@ def _cell_reach(fmin, za, zb, ya, yb, xref, nx, nyv, nzv, d_off, sgn):
 
 
 @jit
-def table_footprint(bw, o, gg, RBA, cs):
-    """Columns (i0:i1, j0:j1) that can be in contact: the bounding box in the grid's (u, w) of the
-    table cells that can reach into the side — the depth n_x·(x_ref − F) + n_y·y + n_z·z + d_off
-    bounded above by the cell's lower bound of F and its corners' linear part
-    (:func:`_cell_reach`; whole blocks of cells skipped by their own bound) — widened by what the
-    front between the corners can add and a crush-grid cell, clipped to the grid.  Returns (i0, i1,
-    j0, j1, grid_out, overrun): overrun when a node beyond the described bow lies in the side
-    between B's keel and deck."""
+def table_footprint(bw, o, gg, RBA, cs, rows):
+    """Columns that can be in contact: each table cell that can reach into the side — the depth
+    n_x·(x_ref − F) + n_y·y + n_z·z + d_off bounded above by the cell's lower bound of F and its
+    corners' linear part (:func:`_cell_reach`; whole blocks of cells skipped by their own bound) —
+    adds the grid box of its corners' (u, w), widened by what the front between the corners can
+    add and by a crush-grid cell on every side (as :func:`grid_box`), clipped to the grid.  ``rows``
+    (2·n_u) receives per grid row i the columns [rows[2i], rows[2i + 1]) that hold the boxes crossing
+    it (empty: n_w, 0); a column outside them is outside every reaching cell's box, as it was
+    outside the one bounding box before (the contact is not rectangular in the grid: a bulb below a
+    stem).  The cells' boxes are gathered without their margin cell, which is added once to the
+    rows at the end (widening each box by a row and a column widens their union by the same).
+    Returns (i0, i1, j0, j1, grid_out, overrun): the rows' bounding box, grid_out when a cell's box
+    had to be clipped, overrun when a node beyond the described bow lies in the side between B's
+    keel and deck."""
     ny, _, _, _, o_c = _node_offsets(bw, o)
     _, _, _, _, cby, cbz, o_cb = _blocks(bw, o)
     hy, z0, hz, xref = bw[o + BT_HY], bw[o + BT_Z0], bw[o + BT_HZ], bw[o + BT_XREF]
     nx, nyv, nzv = cs[CS_NA], cs[CS_NA + 1], cs[CS_NA + 2]
     d_off = cs[CS_DOFF]
-    box = (math.inf, -math.inf, math.inf, -math.inf, False)
+    nu, nw = int(gg[GG_NU]), int(gg[GG_NW])
+    u0, w0, idu, idw = gg[GG_U0], gg[GG_W0], 1.0 / gg[GG_DU], 1.0 / gg[GG_DW]
+    big = 1e18
+    for k in range(nu):
+        rows[2 * k] = big
+        rows[2 * k + 1] = -big
+    # inside a cell the front lies up to slope·spacing behind its corners, which moves its (u, w) by
+    # that times the grid vectors' x components (small: the relative rotation of the ships)
+    step = (abs(cs[CS_E1]) + abs(cs[CS_E2])) * bw[o + BT_SLOPE] * max(hy, hz)
+    grid_out = False
+    overrun = False
+    any_cell = False
     for b in range(cby * cbz):
         i_lo, i_hi, j_lo, j_hi = _cell_block(bw, o, b)
         for sgn in (1.0, -1.0):
@@ -325,15 +342,45 @@ def table_footprint(bw, o, gg, RBA, cs):
                 za, zb = z0 + i * hz, z0 + (i + 1) * hz
                 for j in range(j_lo, j_hi):
                     if _cell_reach(bw[o_c + i * (ny - 1) + j], za, zb, j * hy, (j + 1) * hy, xref, nx, nyv,
-                                   nzv, d_off, sgn) > 0.0:
-                        box = _cell_corners(bw, o, gg, RBA, cs, i, j, sgn, box)
-    umin, umax, wmin, wmax, overrun = box
-    if umin > umax:
-        return 0, 0, 0, 0, False, False
-    # inside a cell the front lies up to slope·spacing behind its corners, which moves its (u, w) by
-    # that times the grid vectors' x components (small: the relative rotation of the ships)
-    step = (abs(cs[CS_E1]) + abs(cs[CS_E2])) * bw[o + BT_SLOPE] * max(hy, hz)
-    i0, i1, j0, j1, grid_out = grid_box(gg, umin - step, umax + step, wmin - step, wmax + step)
+                                   nzv, d_off, sgn) <= 0.0:
+                        continue
+                    umin, umax, wmin, wmax, overrun = _cell_corners(
+                        bw, o, gg, RBA, cs, i, j, sgn, (math.inf, -math.inf, math.inf, -math.inf, overrun))
+                    ia = int(math.floor((umin - step - u0) * idu))      # the box without its margin cell
+                    ib = int(math.ceil((umax + step - u0) * idu))
+                    ja = int(math.floor((wmin - step - w0) * idw))
+                    jb = int(math.ceil((wmax + step - w0) * idw))
+                    if ia < 1 or ja < 1 or ib > nu - 1 or jb > nw - 1:
+                        grid_out = True                     # clipped once the margin cell is added
+                    ia = max(ia, 0)
+                    ib = min(ib, nu)
+                    if ib <= ia:
+                        continue
+                    any_cell = True
+                    for r in range(ia, ib):
+                        if ja < rows[2 * r]:
+                            rows[2 * r] = ja
+                        if jb > rows[2 * r + 1]:
+                            rows[2 * r + 1] = jb
+    i0, i1, j0, j1 = nu, 0, nw, 0
+    lo_p, hi_p = big, -big                  # row r − 1, r and r + 1 before the margin cell
+    lo_c, hi_c = rows[0], rows[1]
+    for r in range(nu):
+        lo_n, hi_n = big, -big
+        if r + 1 < nu:
+            lo_n, hi_n = rows[2 * r + 2], rows[2 * r + 3]
+        lo = max(min(min(lo_p, lo_c), lo_n) - 1.0, 0.0)
+        hi = min(max(max(hi_p, hi_c), hi_n) + 1.0, float(nw))
+        lo_p, hi_p, lo_c, hi_c = lo_c, hi_c, lo_n, hi_n
+        if not any_cell or hi <= lo:
+            rows[2 * r] = nw
+            rows[2 * r + 1] = 0
+            continue
+        rows[2 * r] = lo
+        rows[2 * r + 1] = hi
+        i0, i1, j0, j1 = min(i0, r), max(i1, r + 1), min(j0, int(lo)), max(j1, int(hi))
+    if i1 <= i0:
+        return 0, 0, 0, 0, grid_out, overrun
     return i0, i1, j0, j1, grid_out, overrun
 
 

@@ -257,7 +257,7 @@ CD_DZ_MIN = _s.take()
 CD_DZ_MAX = _s.take()
 CD_VN = _s.take()           # normal approach speed of the deepest bulb point [m/s] (+ = inwards)
 CD_QX = _s.take(3)          # deepest bulb point, A body frame [m]
-CD_VISITED = _s.take()      # columns visited (bounding box of the immersed cap)
+CD_VISITED = _s.take()      # columns visited (a paraboloid: the bounding box of its immersed cap; a table: its rows' ranges)
 N_DIAG = _s.n
 
 # ---------------------------------------------------------------- contact scratch
