@@ -892,6 +892,7 @@ def contact_eval(y, case, ws, update):
     overrun = False
     visited = 0
     i0 = i1 = j0 = j1 = 0
+    o_r = 0                                         # a table bow's rows' column ranges in cs
     if sa[SH_BOW_SHAPE] == BOW_TABLE:
         o_r = CS_TABLE + table_size(cs, CS_TABLE)
         i0, i1, j0, j1, grid_out, overrun = table_footprint(cs, CS_TABLE, gg, Rs[R_BA], cs,

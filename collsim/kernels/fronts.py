@@ -362,6 +362,16 @@ def table_footprint(bw, o, gg, RBA, cs, rows):
                             rows[2 * r] = ja
                         if jb > rows[2 * r + 1]:
                             rows[2 * r + 1] = jb
+    i0, i1, j0, j1 = _widen_rows(rows, nu, nw, any_cell, big)
+    return i0, i1, j0, j1, grid_out, overrun
+
+
+@jit(inline="always")
+def _widen_rows(rows, nu, nw, any_cell, big):
+    """The rows' column ranges of :func:`table_footprint` (``big`` where none) widened by the margin
+    cell — row r takes rows r − 1, r, r + 1, one column more on each side — and clipped to the grid
+    (n_w columns); empty rows as (n_w, 0), all of them without ``any_cell``.  Returns the rows'
+    bounding box (i0, i1, j0, j1), (0, 0, 0, 0) when empty."""
     i0, i1, j0, j1 = nu, 0, nw, 0
     lo_p, hi_p = big, -big                  # row r − 1, r and r + 1 before the margin cell
     lo_c, hi_c = rows[0], rows[1]
@@ -380,8 +390,8 @@ def table_footprint(bw, o, gg, RBA, cs, rows):
         rows[2 * r + 1] = hi
         i0, i1, j0, j1 = min(i0, r), max(i1, r + 1), min(j0, int(lo)), max(j1, int(hi))
     if i1 <= i0:
-        return 0, 0, 0, 0, grid_out, overrun
-    return i0, i1, j0, j1, grid_out, overrun
+        return 0, 0, 0, 0
+    return i0, i1, j0, j1
 
 
 @jit(inline="always")
