@@ -80,6 +80,52 @@ def test_the_kernel_and_numpy_evaluations_of_a_table_agree():
         np.testing.assert_allclose(got, want, rtol=1e-10, atol=1e-10)
 
 
+@pytest.mark.parametrize("tilt", [0.02, 0.3, 0.8], ids=["along_x", "oblique", "steep"])
+def test_the_tables_newton_returns_the_root_and_the_fronts_derivatives_there(tilt):
+    """The kernel's Newton along a column (``face_point_table``, which stops at the second patch
+    evaluation when the step leaves an error below 1e-12 of the node spacing by the patch's own
+    curvature, and then carries the gradient over that step) against the NumPy evaluation of the same
+    patches at the point it returns: the column's residual g(s) = X0 + s·d_x + F is zero to 1e-11 of
+    the node spacing, the slope and G·d are the front's there to 1e-10, the curvatures to 1e-4 of
+    their scale (the last evaluation's) — on columns through random front points of the bulb-and-stem table, started up to
+    0.6 m before or behind the root, tilted from A's x by up to ``tilt`` (y and z parts)."""
+    from collsim.kernels.fronts import NEWTON_STEP, face_point_table
+    scn = collsim.load_scenario(STEM)
+    tab = front_table(scn.striking)
+    p = pack_batch([scn])
+    o = int(p.ship_table[p.ship_a[0], L.SH_BOW_TAB])
+    ln = tab.hy + tab.hz
+    rng = np.random.default_rng(11)
+    n_ok = 0
+    for _ in range(400):
+        ys, zs = rng.uniform(-0.9, 0.9) * tab.y_max, rng.uniform(tab.z0 + 0.05, tab.z_max - 0.05)
+        d = np.array([1.0, rng.uniform(-tilt, tilt), rng.uniform(-tilt, tilt)])
+        d /= np.linalg.norm(d)
+        Fs = float(tab.evaluate(ys, zs)[0])
+        s_star = rng.uniform(-0.6, 0.6)
+        X0, Y0, Z0 = -Fs - s_star * d[0], ys - s_star * d[1], zs - s_star * d[2]
+        found, s, gd, qy, qz, Fy, Fz, Fyy, Fyz, Fzz, _ = face_point_table(p.bow_table, o, X0, Y0, Z0, *d)
+        want = [float(v) for v in tab.evaluate(Y0 + s * d[1], Z0 + s * d[2])]
+        if not found:
+            # only a column whose front turns away (G·d <= 0 somewhere along it) has no root
+            assert gd <= 0.0 or want[1] * d[1] + want[2] * d[2] + d[0] <= 0.0
+            continue
+        n_ok += 1
+        assert (qy, qz) == (Y0 + s * d[1], Z0 + s * d[2])
+        assert abs(X0 + s * d[0] + want[0]) < 1e-11 * ln
+        slope = 1.0 + abs(want[1]) + abs(want[2])
+        assert abs(Fy - want[1]) < 1e-10 * slope and abs(Fz - want[2]) < 1e-10 * slope
+        assert gd == pytest.approx(d[0] + want[1] * d[1] + want[2] * d[2], abs=1e-10 * slope)
+        # the curvatures are the last evaluation's, at most NEWTON_STEP·L before the root: the patch
+        # there, or (a step across a patch edge, where the Hermite patches' second derivatives jump)
+        # the neighbouring one
+        e = NEWTON_STEP * ln
+        near = [want] + [[float(v) for v in tab.evaluate(qy - k * e * d[1], qz - k * e * d[2])] for k in (-1, 1)]
+        scale = abs(want[3]) + abs(want[4]) + abs(want[5]) + 1.0 / ln
+        assert min(max(abs(g - w) for g, w in zip((Fyy, Fyz, Fzz), c[3:])) for c in near) < 1e-4 * scale
+    assert n_ok > 250          # the steep columns miss the front where it turns away (about a quarter)
+
+
 def test_the_bulb_and_stem_table_follows_its_closed_form():
     """Away from the crease where bulb and hull meet, the table equals the closed form (the stem's
     hyperbolic waterlines and the rake) to a small fraction of the node spacing."""

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 from scipy.integrate._ivp import rk as scipy_rk
 
-from collsim.kernels.integrator import (DP5_A, DP5_B, DP5_C, DP5_E, N_STAGES, dp5_error_norm, dp5_solution,
-                                        dp5_stage_state)
+from collsim.kernels.integrator import (DP5_A, DP5_B, DP5_C, DP5_E, ERR_ATOL, ERR_RTOL, N_STAGES, dp5_error_norm,
+                                        dp5_solution, dp5_stage_state)
 
 
 def dp5_step(f, t, y, h):
@@ -72,3 +72,41 @@ def test_harmonic_oscillator_error_falls_32_times_per_halving():
     print("oscillator errors", errors, "ratios", ratios)
     for r in ratios:
         assert 26.0 < r < 38.0
+
+
+def test_the_stage_helpers_are_the_tableau_loops_to_the_last_bit():
+    """The helpers write each stage's sum out (one loop over the states per stage, which LLVM
+    vectorizes); they must be the plain loop over the tableau — every term, zero weights included,
+    summed from j = 0 — to the last bit, and a non-finite stage derivative must reach the result
+    (the kernel's ``non_finite`` status) even where its weight is zero (b_1 = 0)."""
+    rng = np.random.default_rng(3)
+    n, h = 141, 0.01
+    y = rng.normal(size=n) * 10.0 ** rng.integers(-6, 6, n)
+    K = rng.normal(size=(N_STAGES, n)) * 10.0 ** rng.integers(-8, 8, (N_STAGES, n))
+
+    def naive(w, m):
+        out = np.empty(n)
+        for i in range(n):
+            acc = 0.0
+            for j in range(m):
+                acc += w[j] * K[j, i]
+            out[i] = y[i] + h * acc
+        return out
+
+    ytmp, ynew = np.empty(n), np.empty(n)
+    for s in range(1, 6):
+        dp5_stage_state(y, K, s, h, ytmp)
+        np.testing.assert_array_equal(ytmp.view(np.int64), naive(DP5_A[s], s).view(np.int64))
+    dp5_solution(y, K, h, ynew)
+    np.testing.assert_array_equal(ynew.view(np.int64), naive(DP5_B, 6).view(np.int64))
+    acc = 0.0
+    for i in range(n):
+        e = 0.0
+        for j in range(N_STAGES):
+            e += DP5_E[j] * K[j, i]
+        r = h * e / (ERR_ATOL + ERR_RTOL * max(abs(y[i]), abs(ynew[i])))
+        acc += r * r
+    assert dp5_error_norm(K, h, y, ynew, n) == math.sqrt(acc / n)
+    K[1, 7] = math.inf                      # b_1 = 0: 0·inf is NaN, as in the loop
+    dp5_solution(y, K, h, ynew)
+    assert math.isnan(ynew[7]) and np.isfinite(np.delete(ynew, 7)).all()

@@ -378,6 +378,14 @@ def evaluate_held(n, y, yev, K6, midpoint, case, mem, vh, ws):
     (FSAL), y + ½Δt·f(y) ("midpoint": second order in Δt); the crush history advances there."""
     sa, sb, cp, osc, ss = case
     gg, grid, held, diag, Rs, cs, wk = ws
+    # borrowed (``_jit.borrow``), as in collision_rhs: the reference counts of the slices and calls
+    # below were some 4 % of the double hull's time (gdb samples in NRT_incref from here)
+    y, yev, K6, mem, vh = borrow(y), borrow(yev), borrow(K6), borrow(mem), borrow(vh)
+    sa, sb, cp, osc, ss = borrow(sa), borrow(sb), borrow(cp), borrow(osc), borrow(ss)
+    gg, grid, held, diag, Rs, cs, wk = (borrow(gg), borrow(grid), borrow(held), borrow(diag), borrow(Rs), borrow(cs),
+                                        borrow(wk))
+    case = (sa, sb, cp, osc, ss)
+    ws = (gg, grid, held, diag, Rs, cs, wk)
     dt = cp[CP_DT]
     ye = y
     if midpoint:

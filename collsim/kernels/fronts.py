@@ -8,8 +8,9 @@ Each function answers one question of the contact integrator (``collsim.kernels.
 
 - :func:`table_eval`: F and its first and second derivatives at (y, z);
 - :func:`face_point_table`: where a column of the crush grid meets the front (Newton along the
-  column: the column runs along A's x axis at t = 0, so g(s) = x(s) − x_ref + F(y(s), z(s)) has
-  g' = G·d ≈ 1 and converges in two or three steps);
+  column, from the root of g's quadratic model at the column's start: the column runs along A's x
+  axis at t = 0, so g(s) = x(s) − x_ref + F(y(s), z(s)) has g' = G·d ≈ 1; most columns take two
+  evaluations of the patches);
 - :func:`table_deepest`: the front point deepest along the side's normal (node scan, then Newton on
   the patches);
 - :func:`table_footprint`: the crush-grid columns that can be in contact, and whether an
@@ -21,6 +22,12 @@ from ._jit import jit
 from .layout import (BT_BLOCK, BT_CELL, BT_HEAD, BT_HY, BT_HZ, BT_NY, BT_NZ, BT_SLOPE, BT_XREF, BT_Z0, CS_DOFF, CS_E1,
                      CS_E2, CS_NA, CS_Q0, CS_QM, CS_T, GG_DU, GG_DW, GG_NU, GG_NW, GG_U0, GG_W0, GG_Z_DECK,
                      GG_Z_KEEL)
+
+#: the table's Newton (:func:`face_point_table`) ends at a step that leaves an error below
+#: NEWTON_TOL × the node spacings by the patch's own curvature, if the step is below NEWTON_STEP ×
+#: the node spacings (the gradient is then carried over it at first order)
+NEWTON_TOL = 1e-12
+NEWTON_STEP = 1e-4
 
 
 @jit(inline="always")
@@ -121,17 +128,28 @@ def table_inside(bw, o, Y, Z):
 @jit(inline="always")
 def face_point_table(bw, o, X0, Y0, Z0, da0, da1, da2):
     """Where the column q(s) = (x_ref + X0, Y0, Z0) + s·d meets the front (A frame, d = (da0, da1,
-    da2)): Newton on g(s) = X0 + s·d_x + F(Y0 + s·d_y, Z0 + s·d_z) from s = 0 (two or three
-    evaluations of the patches: the column is nearly along x, its (y, z) moves little).  Returns
-    (found, s, G·d, q_y, q_z, F_y, F_z, F_yy, F_yz, F_zz, margin); not found without a root (the caller weighs the
+    da2)): Newton on g(s) = X0 + s·d_x + F(Y0 + s·d_y, Z0 + s·d_z), g' = G·d, g'' = dᵀHd (H the
+    (y, z) Hessian of F).  The first step goes from s = 0 to the nearer root of g's quadratic model
+    there (its linear one's if the quadratic has none); a step ds taken at a later evaluation ends the
+    iteration when the root is then known to its square (|ds| < 1e-8 L, L = the table's node spacings
+    h_y + h_z), or when the error it leaves, ½·g''·ds²/g' by that evaluation's own curvature, is below
+    NEWTON_TOL·L and the step below NEWTON_STEP·L; the gradient is carried over that last step at
+    first order (G + ds·H·d).  Most columns end at the second evaluation (docs/model.md §4).  Returns (found,
+    s, G·d, q_y, q_z, F_y, F_z, F_yy, F_yz, F_zz, margin); not found without a root (the caller weighs the
     cells at the domain's edges, :func:`edge_fraction`) or with one beyond the table's width that
     lies ahead of x_ref (no hull is ahead of the bow's foremost point: a root of the extrapolated
     patches, met by columns far from the bow once the ships have turned)."""
     hy = bw[o + BT_HY]
-    tol = 1e-8 * (hy + bw[o + BT_HZ])      # the step's size: the root is then known to its square
+    ln = hy + bw[o + BT_HZ]
+    tol = 1e-8 * ln
     F, Fy, Fz, Fyy, Fyz, Fzz = table_eval(bw, o, Y0, Z0)
-    gd = da0 + Fy * da1 + Fz * da2          # the first step from s = 0 with the front's slope there
-    s = -(X0 + F) / (gd if gd > 0.0 else da0)
+    gd = da0 + Fy * da1 + Fz * da2
+    g0 = X0 + F
+    disc = gd * gd - 2.0 * (Fyy * da1 * da1 + 2.0 * Fyz * da1 * da2 + Fzz * da2 * da2) * g0
+    if gd > 0.0 and disc > 0.0:
+        s = -2.0 * g0 / (gd + math.sqrt(disc))   # the quadratic's nearer root, without cancellation
+    else:
+        s = -g0 / (gd if gd > 0.0 else da0)
     for _ in range(8):
         Y = Y0 + s * da1
         Z = Z0 + s * da2
@@ -141,7 +159,13 @@ def face_point_table(bw, o, X0, Y0, Z0, da0, da1, da2):
             return False, s, gd, Y, Z, Fy, Fz, Fyy, Fyz, Fzz, -1.0
         ds = -(X0 + s * da0 + F) / gd
         s += ds
-        if abs(ds) < tol:
+        hdy = Fyy * da1 + Fyz * da2
+        hdz = Fyz * da1 + Fzz * da2
+        if abs(ds) < tol or (abs(ds) < NEWTON_STEP * ln            # or the error the step leaves:
+                             and 0.5 * abs(hdy * da1 + hdz * da2) * ds * ds < NEWTON_TOL * ln * gd):
+            Fy += ds * hdy
+            Fz += ds * hdz
+            gd = da0 + Fy * da1 + Fz * da2
             break
     Y = Y0 + s * da1
     Z = Z0 + s * da2
@@ -331,7 +355,6 @@ def table_footprint(bw, o, gg, RBA, cs, rows):
     step = (abs(cs[CS_E1]) + abs(cs[CS_E2])) * bw[o + BT_SLOPE] * max(hy, hz)
     grid_out = False
     overrun = False
-    any_cell = False
     for b in range(cby * cbz):
         i_lo, i_hi, j_lo, j_hi = _cell_block(bw, o, b)
         for sgn in (1.0, -1.0):
@@ -356,22 +379,21 @@ def table_footprint(bw, o, gg, RBA, cs, rows):
                     ib = min(ib, nu)
                     if ib <= ia:
                         continue
-                    any_cell = True
                     for r in range(ia, ib):
                         if ja < rows[2 * r]:
                             rows[2 * r] = ja
                         if jb > rows[2 * r + 1]:
                             rows[2 * r + 1] = jb
-    i0, i1, j0, j1 = _widen_rows(rows, nu, nw, any_cell, big)
+    i0, i1, j0, j1 = _widen_rows(rows, nu, nw, big)
     return i0, i1, j0, j1, grid_out, overrun
 
 
 @jit(inline="always")
-def _widen_rows(rows, nu, nw, any_cell, big):
+def _widen_rows(rows, nu, nw, big):
     """The rows' column ranges of :func:`table_footprint` (``big`` where none) widened by the margin
     cell — row r takes rows r − 1, r, r + 1, one column more on each side — and clipped to the grid
-    (n_w columns); empty rows as (n_w, 0), all of them without ``any_cell``.  Returns the rows'
-    bounding box (i0, i1, j0, j1), (0, 0, 0, 0) when empty."""
+    (n_w columns); empty rows as (n_w, 0) (all of them when no cell reached: every range stays
+    (big, −big)).  Returns the rows' bounding box (i0, i1, j0, j1), (0, 0, 0, 0) when empty."""
     i0, i1, j0, j1 = nu, 0, nw, 0
     lo_p, hi_p = big, -big                  # row r − 1, r and r + 1 before the margin cell
     lo_c, hi_c = rows[0], rows[1]
@@ -382,7 +404,7 @@ def _widen_rows(rows, nu, nw, any_cell, big):
         lo = max(min(min(lo_p, lo_c), lo_n) - 1.0, 0.0)
         hi = min(max(max(hi_p, hi_c), hi_n) + 1.0, float(nw))
         lo_p, hi_p, lo_c, hi_c = lo_c, hi_c, lo_n, hi_n
-        if not any_cell or hi <= lo:
+        if hi <= lo:
             rows[2 * r] = nw
             rows[2 * r + 1] = 0
             continue

@@ -41,35 +41,48 @@ ERR_ATOL = 1e-6
 
 @jit
 def dp5_stage_state(y, K, s, h, ytmp):
-    """ytmp = y + h·Σ_{j<s} a_sj K_j  (the argument of stage s)."""
+    """ytmp = y + h·Σ_{j<s} a_sj K_j  (the argument of stage s).  Written out per stage, so that each
+    is one loop over the states that reads the stage derivatives' rows in order (LLVM vectorizes
+    it); the sum is the tableau's, term by term from j = 0 (the same bits as the loop over j)."""
     n = y.shape[0]
-    for i in range(n):
-        acc = 0.0
-        for j in range(s):
-            acc += DP5_A[s, j] * K[j, i]
-        ytmp[i] = y[i] + h * acc
+    a0, a1, a2, a3, a4 = DP5_A[s, 0], DP5_A[s, 1], DP5_A[s, 2], DP5_A[s, 3], DP5_A[s, 4]
+    if s == 1:
+        for i in range(n):
+            ytmp[i] = y[i] + h * (a0 * K[0, i])
+    elif s == 2:
+        for i in range(n):
+            ytmp[i] = y[i] + h * (a0 * K[0, i] + a1 * K[1, i])
+    elif s == 3:
+        for i in range(n):
+            ytmp[i] = y[i] + h * (a0 * K[0, i] + a1 * K[1, i] + a2 * K[2, i])
+    elif s == 4:
+        for i in range(n):
+            ytmp[i] = y[i] + h * (a0 * K[0, i] + a1 * K[1, i] + a2 * K[2, i] + a3 * K[3, i])
+    else:
+        for i in range(n):
+            ytmp[i] = y[i] + h * (a0 * K[0, i] + a1 * K[1, i] + a2 * K[2, i] + a3 * K[3, i] + a4 * K[4, i])
 
 
 @jit
 def dp5_solution(y, K, h, ynew):
-    """ynew = y + h·Σ b_i K_i  (5th-order solution)."""
+    """ynew = y + h·Σ b_i K_i  (5th-order solution; every weight's term, b_1 = 0 too, so that a
+    non-finite stage is never dropped)."""
     n = y.shape[0]
+    b0, b1, b2, b3, b4, b5 = DP5_B[0], DP5_B[1], DP5_B[2], DP5_B[3], DP5_B[4], DP5_B[5]
     for i in range(n):
-        acc = 0.0
-        for j in range(6):
-            acc += DP5_B[j] * K[j, i]
-        ynew[i] = y[i] + h * acc
+        ynew[i] = y[i] + h * (b0 * K[0, i] + b1 * K[1, i] + b2 * K[2, i] + b3 * K[3, i] + b4 * K[4, i]
+                              + b5 * K[5, i])
 
 
 @jit
 def dp5_error_norm(K, h, y, ynew, n_err):
     """RMS norm of the embedded error estimate h·Σ e_i K_i over the first ``n_err`` states,
     each scaled by ERR_ATOL + ERR_RTOL·max(|y|, |ynew|) (scipy's RK45 convention)."""
+    e0, e1, e2, e3, e4, e5, e6 = DP5_E[0], DP5_E[1], DP5_E[2], DP5_E[3], DP5_E[4], DP5_E[5], DP5_E[6]
     acc = 0.0
     for i in range(n_err):
-        e = 0.0
-        for j in range(N_STAGES):
-            e += DP5_E[j] * K[j, i]
+        e = (e0 * K[0, i] + e1 * K[1, i] + e2 * K[2, i] + e3 * K[3, i] + e4 * K[4, i] + e5 * K[5, i]
+             + e6 * K[6, i])
         sc = ERR_ATOL + ERR_RTOL * max(abs(y[i]), abs(ynew[i]))
         r = h * e / sc
         acc += r * r
