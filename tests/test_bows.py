@@ -12,7 +12,7 @@ import collsim
 from collsim.bows import bulb_and_stem_closed_form, first_contact, force_law, front_table
 from collsim.cli import main
 from collsim.kernels import layout as L
-from collsim.kernels.fronts import table_eval
+from collsim.kernels.fronts import NEWTON_STEP, face_point_table, table_eval
 from collsim.model import scenario_from_dict
 from collsim.model.scenario import read_toml
 from collsim.pack import pack_batch
@@ -89,7 +89,6 @@ def test_the_tables_newton_returns_the_root_and_the_fronts_derivatives_there(til
     the node spacing, the slope and G·d are the front's there to 1e-10, the curvatures to 1e-4 of
     their scale (the last evaluation's) — on columns through random front points of the bulb-and-stem table, started up to
     0.6 m before or behind the root, tilted from A's x by up to ``tilt`` (y and z parts)."""
-    from collsim.kernels.fronts import NEWTON_STEP, face_point_table
     scn = collsim.load_scenario(STEM)
     tab = front_table(scn.striking)
     p = pack_batch([scn])

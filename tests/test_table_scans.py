@@ -95,8 +95,8 @@ def frame(rng, tab, n):
 
 def naive_footprint(tab, cs, gg, RBA):
     """Every cell's bound (the kernel's formula); each passing cell's own four corners' (u, w), widened
-    and put on the grid as the kernel's _cell_box does; the rows' column ranges their union, the box
-    their bounding box."""
+    and put on the grid as table_footprint does for each reaching cell (after _cell_corners); the
+    rows' column ranges their union, the box their bounding box."""
     n, d_off = cs[L.CS_NA:L.CS_NA + 3], cs[L.CS_DOFF]
     q0, e1, e2 = cs[L.CS_Q0:L.CS_Q0 + 3], cs[L.CS_E1:L.CS_E1 + 3], cs[L.CS_E2:L.CS_E2 + 3]
     y = np.arange(tab.ny) * tab.hy
