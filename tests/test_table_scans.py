@@ -154,9 +154,11 @@ def test_the_footprint_is_the_full_scans_and_holds_every_point_in_the_side(table
     for n in normals(rng, 24):
         cs, gg = frame(rng, tab, n)
         ranges = np.full(2 * int(gg[L.GG_NU]), -7.0)
-        box = tuple(table_footprint(rows, 0, gg, RBA, cs, ranges))
+        *box, count = table_footprint(rows, 0, gg, RBA, cs, ranges)
+        box = tuple(box)
         want, want_rows = naive_footprint(tab, cs, gg, RBA)
         assert box == want
+        assert count == sum(hi - lo for lo, hi in want_rows.values())      # the columns the rows hold
         got_rows = {r: (int(ranges[2 * r]), int(ranges[2 * r + 1])) for r in range(int(gg[L.GG_NU]))
                     if ranges[2 * r + 1] > ranges[2 * r]}
         assert got_rows == want_rows

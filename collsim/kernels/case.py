@@ -640,7 +640,7 @@ def contact_scratch(sa, bw, nu):
     """The contact scratch of one case (CS_* slots), with a table bow's front table copied behind them
     from CS_TABLE (its block of the bow table, ``collsim.kernels.fronts``) and, behind the table, the
     column range of each of the crush grid's ``nu`` rows that can be in contact
-    (``fronts.table_footprint``)."""
+    (``fronts.table_footprint``, from ``fronts.rows_offset``)."""
     if sa[SH_BOW_SHAPE] != BOW_TABLE:
         return np.zeros(N_CS)
     o = int(sa[SH_BOW_TAB])

@@ -80,8 +80,8 @@ from .complementary import mode_shape
 from .sides import (cell_half_extents, cumulative_pressure, depth_share, has_members, layer_p, layer_pressure, layer_volumes,
                     mean_pressure,
                     member_pressure, rupture_begin, rupture_end)
-from .fronts import (edge_fraction, face_point_table, grid_box, table_deepest, table_footprint, table_heights,
-                     table_size)
+from .fronts import (edge_fraction, face_point_table, grid_box, rows_offset, table_deepest, table_footprint,
+                     table_heights)
 from .layout import (BOW_TABLE, GR_DEPTH, GR_SECTION, BT_XREF, CS_BEYOND, CS_DOFF, CS_TABLE, CS_PEN, SH_BOW_SHAPE, N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
                      CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VISITED,
                      CD_VN, CP_BREACH_OUTER, CP_DT, CP_LAYERS, CP_MEMBER_W, CP_MIDPOINT_CONTACT, CP_MU,
@@ -562,12 +562,14 @@ def column_element(i, j, fr, bw, cp, table, layered):
 
 
 @jit(inline="always")
-def crushing_coverage(fr, cp, bw, uc, wc, s, pz, cov, dm, eps, sigma, layered):
+def crushing_coverage(cp, bw, cov, dm, eps, sigma, layered, mem):
     """The element's crushing coverage as a fraction of σ_c (:func:`traction_parts`): a homogeneous
     side's covered fraction ``cov``; a layered side's mean pressure over the element's depth range
     [dm − ε/2, dm + ε/2] / σ_c, the first layer's share of an element straddling the side plane by
     the curved coverage as the homogeneous side's (mean_pressure spreads the depth linearly), a
-    double hull's webs and stringers added."""
+    double hull's webs and stringers added (``mem``: their pressure at the face point,
+    :func:`members_at`, evaluated once by :func:`element_load` wherever the element's depth range
+    reaches into the members or its column was crushed into them)."""
     if not layered:
         return cov
     p = mean_pressure(cp, bw, int(cp[CP_LAYERS]), dm, eps)
@@ -579,7 +581,7 @@ def crushing_coverage(fr, cp, bw, uc, wc, s, pz, cov, dm, eps, sigma, layered):
     if has_members(cp):
         share = depth_share(dm, eps, cp[CP_MEMBER_W])
         if share > 0.0:
-            p += share * members_at(fr, cp, uc, wc, s, pz)
+            p += share * mem
     return p / sigma
 
 
@@ -612,7 +614,11 @@ def element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, edge, s, sq, qx, qy,
         return NO_ELEMENT
     uc = u0 + (i + 0.5) * du                          # the column's centre in the grid
     wc = w0 + (j + 0.5) * dw
-    cov_load = crushing_coverage(fr, cp, bw, uc, wc, s, pz, cov, dm, eps, sigma, layered)
+    mem = 0.0                                         # the members' pressure, evaluated once
+    if layered and has_members(cp) and (0.0 < dold <= cp[CP_MEMBER_W]
+                                        or depth_share(dm, eps, cp[CP_MEMBER_W]) > 0.0):
+        mem = members_at(fr, cp, uc, wc, s, pz)
+    cov_load = crushing_coverage(cp, bw, cov, dm, eps, sigma, layered, mem)
     if table and edge < 1.0:
         cov *= edge
         cov_load *= edge
@@ -632,7 +638,7 @@ def element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, edge, s, sq, qx, qy,
     if layered:
         p_el = layer_pressure(cp, bw, int(cp[CP_LAYERS]), dold)
         if has_members(cp) and 0.0 < dold <= cp[CP_MEMBER_W]:
-            p_el += members_at(fr, cp, uc, wc, s, pz)
+            p_el += mem
         el = p_el / sigma
     m_crush, m_el = traction_parts(cov, cov_load, el, adv, front, elastic)
     m = m_crush + m_el
@@ -781,7 +787,7 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, cp, tabl
     active = 0
     beyond = 0
     xmin, xmax, zmin, zmax = math.inf, -math.inf, math.inf, -math.inf
-    o_r = CS_TABLE + table_size(bw, CS_TABLE) if table else 0
+    o_r = rows_offset(bw) if table else 0
     for i in range(i0, i1):
         ja, jb = j0, j1
         if table:                                 # the row's columns that can be in contact (table_footprint)
@@ -892,15 +898,15 @@ def contact_eval(y, case, ws, update):
     overrun = False
     visited = 0
     i0 = i1 = j0 = j1 = 0
-    o_r = 0                                         # a table bow's rows' column ranges in cs
-    if sa[SH_BOW_SHAPE] == BOW_TABLE:
-        o_r = CS_TABLE + table_size(cs, CS_TABLE)
-        i0, i1, j0, j1, grid_out, overrun = table_footprint(cs, CS_TABLE, gg, Rs[R_BA], cs,
-                                                            cs[o_r:o_r + 2 * int(gg[GG_NU])])
+    if sa[SH_BOW_SHAPE] == BOW_TABLE:               # each row's own column range, behind the table in cs
+        o_r = rows_offset(cs)
+        i0, i1, j0, j1, grid_out, overrun, visited = table_footprint(cs, CS_TABLE, gg, Rs[R_BA], cs,
+                                                                     cs[o_r:o_r + 2 * int(gg[GG_NU])])
     else:
         rstar = immersed_radius(sa, cs)
         if rstar > 0.0:
             i0, i1, j0, j1, grid_out = footprint_box(sa, gg, Rs[R_BA], cs, rstar)
+            visited = max(i1 - i0, 0) * max(j1 - j0, 0)
     rupturing = False
     r0, r1 = cs[CS_RUPTURED], cs[CS_RUPTURED + 1]
     if update and cp[CP_LAYERS] > 0.0 and (r0 < 1.0 or r1 < 1.0) and cp[CP_BREACH_OUTER] < math.inf:
@@ -909,11 +915,6 @@ def contact_eval(y, case, ws, update):
         if first:                                  # no record yet: the volumes before this update
             layer_volumes(gg, grid, cp, cs, CS_LAYER_V0)
     if i1 > i0 and j1 > j0:
-        if sa[SH_BOW_SHAPE] == BOW_TABLE:           # the rows' own column ranges (table_footprint)
-            for i in range(i0, i1):
-                visited += max(int(cs[o_r + 2 * i + 1]) - int(cs[o_r + 2 * i]), 0)
-        else:
-            visited = (i1 - i0) * (j1 - j0)
         fr = load_frame(sa, sb, cp, gg, cs)
         integrate_columns(i0, i1, j0, j1, grid, update, vreg, fr, cs, cp, sa[SH_BOW_SHAPE] == BOW_TABLE,
                           cp[CP_LAYERS] > 0.0)

@@ -20,7 +20,7 @@ import math
 
 from ._jit import jit
 from .layout import (BT_BLOCK, BT_CELL, BT_HEAD, BT_HY, BT_HZ, BT_NY, BT_NZ, BT_SLOPE, BT_XREF, BT_Z0, CS_DOFF, CS_E1,
-                     CS_E2, CS_NA, CS_Q0, CS_QM, CS_T, GG_DU, GG_DW, GG_NU, GG_NW, GG_U0, GG_W0, GG_Z_DECK,
+                     CS_E2, CS_NA, CS_Q0, CS_QM, CS_T, CS_TABLE, GG_DU, GG_DW, GG_NU, GG_NW, GG_U0, GG_W0, GG_Z_DECK,
                      GG_Z_KEEL)
 
 #: the table's Newton (:func:`face_point_table`) ends at a step that leaves an error below
@@ -78,6 +78,13 @@ def table_size(bw, o):
     """Length of the bow's block at ``o``: header, cell coefficients, node F and M, cell bounds."""
     _, _, _, _, cby, cbz, o_cb = _blocks(bw, o)
     return o_cb + cby * cbz - o
+
+
+@jit(inline="always")
+def rows_offset(cs):
+    """Where a table bow's rows' column ranges (:func:`table_footprint`) start in the contact scratch
+    ``cs``: behind the bow's block, copied there from CS_TABLE (``collsim.kernels.case.contact_scratch``)."""
+    return CS_TABLE + table_size(cs, CS_TABLE)
 
 
 @jit(inline="always")
@@ -336,9 +343,9 @@ def table_footprint(bw, o, gg, RBA, cs, rows):
     outside the one bounding box before (the contact is not rectangular in the grid: a bulb below a
     stem).  The cells' boxes are gathered without their margin cell, which is added once to the
     rows at the end (widening each box by a row and a column widens their union by the same).
-    Returns (i0, i1, j0, j1, grid_out, overrun): the rows' bounding box, grid_out when a cell's box
-    had to be clipped, overrun when a node beyond the described bow lies in the side between B's
-    keel and deck."""
+    Returns (i0, i1, j0, j1, grid_out, overrun, count): the rows' bounding box, grid_out when a cell's
+    box had to be clipped, overrun when a node beyond the described bow lies in the side between B's
+    keel and deck, and the number of columns the rows hold (the columns the contact visits)."""
     ny, _, _, _, o_c = _node_offsets(bw, o)
     _, _, _, _, cby, cbz, o_cb = _blocks(bw, o)
     hy, z0, hz, xref = bw[o + BT_HY], bw[o + BT_Z0], bw[o + BT_HZ], bw[o + BT_XREF]
@@ -384,8 +391,8 @@ def table_footprint(bw, o, gg, RBA, cs, rows):
                             rows[2 * r] = ja
                         if jb > rows[2 * r + 1]:
                             rows[2 * r + 1] = jb
-    i0, i1, j0, j1 = _widen_rows(rows, nu, nw, big)
-    return i0, i1, j0, j1, grid_out, overrun
+    i0, i1, j0, j1, count = _widen_rows(rows, nu, nw, big)
+    return i0, i1, j0, j1, grid_out, overrun, count
 
 
 @jit(inline="always")
@@ -393,8 +400,10 @@ def _widen_rows(rows, nu, nw, big):
     """The rows' column ranges of :func:`table_footprint` (``big`` where none) widened by the margin
     cell — row r takes rows r − 1, r, r + 1, one column more on each side — and clipped to the grid
     (n_w columns); empty rows as (n_w, 0) (all of them when no cell reached: every range stays
-    (big, −big)).  Returns the rows' bounding box (i0, i1, j0, j1), (0, 0, 0, 0) when empty."""
+    (big, −big)).  Returns the rows' bounding box (i0, i1, j0, j1), (0, 0, 0, 0) when empty, and the
+    number of columns the rows hold."""
     i0, i1, j0, j1 = nu, 0, nw, 0
+    count = 0
     lo_p, hi_p = big, -big                  # row r − 1, r and r + 1 before the margin cell
     lo_c, hi_c = rows[0], rows[1]
     for r in range(nu):
@@ -410,10 +419,11 @@ def _widen_rows(rows, nu, nw, big):
             continue
         rows[2 * r] = lo
         rows[2 * r + 1] = hi
+        count += int(hi) - int(lo)
         i0, i1, j0, j1 = min(i0, r), max(i1, r + 1), min(j0, int(lo)), max(j1, int(hi))
     if i1 <= i0:
-        return 0, 0, 0, 0
-    return i0, i1, j0, j1
+        return 0, 0, 0, 0, 0
+    return i0, i1, j0, j1, count
 
 
 @jit(inline="always")
