@@ -421,13 +421,19 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, executor: str = "local", wor
             head.wait()
         bar.close()
         lock.close()
+    return SweepReport(out_dir=out_dir, n_cases=len(pl.cases), n_chunks=len(m["chunks"]), chunks_run=len(pending),
+                       status_counts=_status_counts(out_dir, m, m.get("_counts", {})), seconds=time.monotonic() - t0)
+
+
+def _status_counts(out_dir: Path, m: dict, written: dict) -> dict:
+    """The status counts of the whole dataset: the chunks written by this call as they were counted
+    (``written``, by chunk index), every other chunk (done by an earlier call: a resumed sweep) from
+    its energy part's status column."""
     counts = Counter()
-    written = m.get("_counts", {})                      # the chunks written now: counted as they were
     for c in m["chunks"]:
         counts.update(written[c["index"]] if c["index"] in written else
                       pd.read_parquet(_part(out_dir, "energy", c["index"]), columns=["status"]).status)
-    return SweepReport(out_dir=out_dir, n_cases=len(pl.cases), n_chunks=len(m["chunks"]), chunks_run=len(pending),
-                       status_counts=dict(counts), seconds=time.monotonic() - t0)
+    return dict(counts)
 
 
 #: a sweep of more cases than this is planned, validated, packed and run chunk by chunk (memory
@@ -445,7 +451,7 @@ def _run_streaming(sweep: Sweep, out_dir: Path, cs: int, executor: str, resume: 
     _warn_once(first, first_chunk=True)
     m = _open_manifest(out_dir, sweep, n, cs, resume)
     lock = _lock(out_dir)
-    counts: Counter = Counter()
+    counts: dict[int, Counter] = {}                     # by chunk: the report counts the whole dataset
     pending = [c for c in m["chunks"] if not _is_done(out_dir, c, m["sweep_hash"])]
     bar = _progress(n, n - sum(c["stop"] - c["start"] for c in pending), progress)
 
@@ -455,7 +461,7 @@ def _run_streaming(sweep: Sweep, out_dir: Path, cs: int, executor: str, resume: 
 
     def done(chunk, pl, out, status, path):
         _write_chunk(out_dir, pl, sweep, m, chunk, out, status, path, lazy=True)
-        counts.update(L.STATUS_NAMES[int(k)] for k in status)
+        counts[chunk["index"]] = Counter(status_names(status))
 
     try:
         if executor == "dask" and pending:
@@ -472,7 +478,7 @@ def _run_streaming(sweep: Sweep, out_dir: Path, cs: int, executor: str, resume: 
         bar.close()
         lock.close()
     return SweepReport(out_dir=out_dir, n_cases=n, n_chunks=len(m["chunks"]), chunks_run=len(pending),
-                       status_counts=dict(counts), seconds=time.monotonic() - t0)
+                       status_counts=_status_counts(out_dir, m, counts), seconds=time.monotonic() - t0)
 
 
 def _stream_dask(out_dir, pending, packed_chunk, done, workers, scheduler, bar, sweep_hash):

@@ -50,11 +50,12 @@ def test_a_streamed_sweep_writes_the_dataset_of_the_whole_plan(const_base, tmp_p
     compact (COMPACT_CHUNKS lowered): the same datasets; killed after three chunks (parts removed),
     --resume finishes it to the same."""
     sw = mc(const_base)
-    collsim.sweep(sw, tmp_path / "whole", progress=False)
+    whole = collsim.sweep(sw, tmp_path / "whole", progress=False)
     monkeypatch.setattr(runner, "PLAN_AHEAD", 10)
     monkeypatch.setattr(runner, "COMPACT_CHUNKS", 3)
     rep = collsim.sweep(sw, tmp_path / "streamed", progress=False)
-    assert rep.chunks_run == 8 and sum(rep.status_counts.values()) == 30
+    assert rep.chunks_run == 8 and rep.status_counts == whole.status_counts
+    assert sum(rep.status_counts.values()) == 30
     m = json.loads((tmp_path / "streamed" / "manifest.json").read_text())
     assert "chunks" not in m and m["chunk_count"] == 8 and m["done_ranges"] == [[0, 7]]
     pd.testing.assert_frame_equal(collsim.read_results(tmp_path / "whole"), collsim.read_results(tmp_path / "streamed"))
@@ -63,6 +64,7 @@ def test_a_streamed_sweep_writes_the_dataset_of_the_whole_plan(const_base, tmp_p
     assert "INCOMPLETE" in collsim.summarize(tmp_path / "streamed")
     rep = collsim.sweep(sw, tmp_path / "streamed", resume=True, progress=False)
     assert rep.chunks_run == 3
+    assert rep.status_counts == whole.status_counts     # the whole dataset's, not the three chunks' run now
     pd.testing.assert_frame_equal(collsim.read_results(tmp_path / "whole"), collsim.read_results(tmp_path / "streamed"))
 
 
