@@ -562,14 +562,14 @@ def column_element(i, j, fr, bw, cp, table, layered):
 
 
 @jit(inline="always")
-def crushing_coverage(cp, bw, cov, dm, eps, sigma, layered, mem):
+def crushing_coverage(cp, bw, cov, dm, eps, sigma, layered, share_mem):
     """The element's crushing coverage as a fraction of σ_c (:func:`traction_parts`): a homogeneous
     side's covered fraction ``cov``; a layered side's mean pressure over the element's depth range
     [dm − ε/2, dm + ε/2] / σ_c, the first layer's share of an element straddling the side plane by
     the curved coverage as the homogeneous side's (mean_pressure spreads the depth linearly), a
-    double hull's webs and stringers added (``mem``: their pressure at the face point,
-    :func:`members_at`, evaluated once by :func:`element_load` wherever the element's depth range
-    reaches into the members or its column was crushed into them)."""
+    double hull's webs and stringers added (``share_mem``: the part of the depth range within them,
+    ``sides.depth_share``, times their pressure at the face point, :func:`members_at`, both evaluated
+    once by :func:`element_load`)."""
     if not layered:
         return cov
     p = mean_pressure(cp, bw, int(cp[CP_LAYERS]), dm, eps)
@@ -579,9 +579,7 @@ def crushing_coverage(cp, bw, cov, dm, eps, sigma, layered, mem):
         cov_lin = 1.0 if dm > 0.0 else 0.0
     p += layer_p(cp, bw, 0) * (cov - cov_lin)
     if has_members(cp):
-        share = depth_share(dm, eps, cp[CP_MEMBER_W])
-        if share > 0.0:
-            p += share * mem
+        p += share_mem
     return p / sigma
 
 
@@ -615,10 +613,12 @@ def element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, edge, s, sq, qx, qy,
     uc = u0 + (i + 0.5) * du                          # the column's centre in the grid
     wc = w0 + (j + 0.5) * dw
     mem = 0.0                                         # the members' pressure, evaluated once
-    if layered and has_members(cp) and (0.0 < dold <= cp[CP_MEMBER_W]
-                                        or depth_share(dm, eps, cp[CP_MEMBER_W]) > 0.0):
-        mem = members_at(fr, cp, uc, wc, s, pz)
-    cov_load = crushing_coverage(cp, bw, cov, dm, eps, sigma, layered, mem)
+    share = 0.0                                       # the part of the element's depth range within them
+    if layered and has_members(cp):
+        share = depth_share(dm, eps, cp[CP_MEMBER_W])
+        if 0.0 < dold <= cp[CP_MEMBER_W] or share > 0.0:
+            mem = members_at(fr, cp, uc, wc, s, pz)
+    cov_load = crushing_coverage(cp, bw, cov, dm, eps, sigma, layered, share * mem)
     if table and edge < 1.0:
         cov *= edge
         cov_load *= edge
