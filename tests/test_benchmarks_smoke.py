@@ -35,4 +35,5 @@ def test_quick_family_benchmark_runs_and_reports_every_member(tmp_path):
     assert [r["member"] for r in data["members"]] == [m[0] for m in MEMBERS]
     for r in data["members"]:
         assert r["ok"] == r["cases"] and r["us_per_step"] > 0 and r["cost_p95_ms"] >= r["cost_median_ms"]
+        assert r["accuracy_cases"] == 8 and 0 <= r["within_targets"] <= 8 and 0 <= r["ends_differ"] <= 8
     print(stdout)
