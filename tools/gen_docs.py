@@ -40,7 +40,7 @@ STATUS_TEXT = {
     "roll_limit": "a ship rolled beyond `solver.roll_limit`: the linear restoring model no longer holds",
     "bow_overrun": "the side reached a part of the bow that is not described (beyond the bulb's usable length, "
                    "the end of the lines plan, the ship's half-breadth)",
-    "max_duration": "`solver.max_duration` was reached during contact",
+    "max_duration": "`solver.max_duration` was reached during contact, or within `solver.end_dwell` of its end",
     "contact_grid_exceeded": "the contact slid beyond the crush-history grid: raise `solver.contact_slide`",
     "no_contact": "the ships never touched within `solver.max_duration`",
     "sloshing_roof": "the run completed, but the sloshing reached a tank roof: the linear model was outside its range",

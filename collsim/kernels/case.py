@@ -36,7 +36,7 @@ from .integrator import N_STAGES, dp5_error_norm, dp5_solution, dp5_stage_state
 from .layout import (BOW_TABLE, GR_SECTION, N_GRID_FIELDS, SH_BOW_TAB, CP_FC_X, CP_FC_Y, CP_GLANCING, CP_GRID_DU, CP_GRID_DW, CP_GRID_HU, CP_GRID_HW,
                      CP_GRID_ZA, SH_BOW_SHAPE, N_DOF, S_PHI, S_PSI, S_R, S_V, S_Y, S_Z, BALANCE_LIMIT, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN,
                      CD_FT, CD_FX, CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_TIP_X, CD_TIP_Y, CD_TIP_Z,
-                     CD_VISITED, CD_VN, CP_ANGLE, CP_DRAG, CP_DT, CP_MIDPOINT_CONTACT, CP_N_ELEMENTS, CP_N_STEPS,
+                     CD_VISITED, CD_VN, CP_ANGLE, CP_DRAG, CP_DT, CP_END_DWELL, CP_MIDPOINT_CONTACT, CP_N_ELEMENTS, CP_N_STEPS,
                      CP_NU, CP_OUTPUT_INTERVAL, CP_RESTORING, CP_RHO, CP_ROLL_LIMIT, CP_SLIDE, CP_SPEED,
                      CP_STAGE_CONTACT, CP_STRUCK_SPEED, CP_X_CONTACT, GG_D0, GG_DU, GG_DW, GG_E1, GG_E2, GG_N,
                      GG_NU, GG_NW, GG_O, GG_PHI_C, GG_PLANE, GG_U0, GG_W0, GG_Z_DECK, GG_Z_KEEL, HF_CONTACT_A,
@@ -456,7 +456,10 @@ def track_breach(trk, cp, diag, te, we):
 @jit
 def step_status(trk, diag, y, cp, n, n_max):
     """The status that ends the run after this evaluation, or −1 to go on (physical limits, then the
-    end of contact, then the duration)."""
+    end of contact, then the duration).  The contact has ended when this evaluation has no normal
+    force, the bow's deepest point moves out of the side and the last evaluation with a force is at
+    least CP_END_DWELL behind (0: this is the first separation; a dwell lets a second impact after a
+    momentary separation be simulated, docs/model.md §7)."""
     if diag[CD_OVERRUN] > 0.5:
         return STATUS_BOW_OVERRUN
     if diag[CD_GRID_OUT] > 0.5:
@@ -464,7 +467,8 @@ def step_status(trk, diag, y, cp, n, n_max):
     roll_lim = cp[CP_ROLL_LIMIT]
     if abs(y[ST_A + S_PHI]) > roll_lim or abs(y[ST_B + S_PHI]) > roll_lim:
         return STATUS_ROLL_LIMIT
-    if trk[TR_STARTED] > 0.5 and not diag[CD_NSUM] > 0.0 and diag[CD_VN] < 0.0:
+    if (trk[TR_STARTED] > 0.5 and not diag[CD_NSUM] > 0.0 and diag[CD_VN] < 0.0
+            and n * cp[CP_DT] - trk[TR_T_LAST] >= cp[CP_END_DWELL]):
         return STATUS_OK
     if n == n_max:
         return STATUS_MAX_DURATION if trk[TR_STARTED] > 0.5 else STATUS_NO_CONTACT

@@ -132,6 +132,7 @@ CP_OUTPUT_INTERVAL = _s.take()  # time-series sampling, in steps
 CP_N_ELEMENTS = _s.take()   # contact elements across the expected patch (the cells: CP_GRID_DU/DW, pack)
 CP_SLIDE = _s.take()        # sliding allowance of the crush grid [m]
 CP_ROLL_LIMIT = _s.take()   # roll limit [rad]
+CP_END_DWELL = _s.take()    # the time out of contact that ends the run after a separation [s] (0: the first)
 CP_FC_X = _s.take()         # table bows: the front point that touches the side first, A body x, y [m]
 CP_FC_Y = _s.take()
 CP_GLANCING = _s.take()     # table bows: 1.0 when that point is beyond the described bow

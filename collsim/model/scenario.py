@@ -83,6 +83,9 @@ class Solver:
     contact_slide: float = fld(0.25, kind=float, rule=Rule(lambda v: 0 <= v <= 2, "must be in [0, 2]"),
                                doc="sliding allowance of the crush-history grid, fraction of L_B")
     roll_limit: float = fld(10.0, kind=float, unit="deg", rule=Rule(lambda v: 0 < v <= 45, "must be in (0, 45]"))
+    end_dwell: float = fld(0.0, kind=float, rule=Rule(lambda v: 0 <= v <= 20, "must be in [0, 20]"), omit_default=True,
+                           doc="contact periods the ships must stay out of contact, separating, before the run "
+                               "ends (0: at the first separation; a second impact after it is then not simulated)")
 
     def __post_init__(self):
         check(self)

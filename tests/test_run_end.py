@@ -1,0 +1,77 @@
+"""The run's end (``solver.end_dwell``, docs/model.md §7): by default at the first separation; with a
+dwell, only once the ships have stayed out of contact, separating, for that many contact periods —
+so that a second impact after a momentary separation is simulated.  The oracles: the dwell cannot
+change the run before the first separation (the same time series to the last bit), the run ends no
+earlier than the dwell after the last contact, the energy balance still closes over the longer run,
+and the full-scale inland tankers at 80°, whose struck ship is pushed clear and then struck again,
+take more deformation energy with the second impact than without it (3 % more; at 90° midship the
+second contact only touches the crater within its springback and adds nothing)."""
+import numpy as np
+import pytest
+
+import collsim
+from collsim.errors import ScenarioError
+from collsim.model import scenario_from_dict
+from helpers import SCENARIOS, read_toml
+
+INLAND = SCENARIOS / "full_scale_inland_tanker.toml"
+
+
+def run(dwell):
+    scn = collsim.load_scenario(INLAND).replace(**{"collision.angle": 80.0})
+    if dwell is not None:
+        scn = scn.replace(**{"solver.end_dwell": dwell})
+    return scn, collsim.simulate(scn, timeseries=True)
+
+
+@pytest.fixture(scope="module")
+def runs():
+    return run(None), run(1.0)
+
+
+def contact_times(ts):
+    return ts.t[ts.normal_force != 0.0].to_numpy()
+
+
+def test_the_default_ends_at_the_first_separation_and_the_dwell_later(runs):
+    (scn, first), (_, dwelt) = runs
+    t0 = contact_times(first.timeseries)
+    assert first.penetration.end_time.iloc[0] == pytest.approx(t0[-1] + scn.time_step, abs=1e-9)
+    t1 = contact_times(dwelt.timeseries)
+    assert dwelt.penetration.end_time.iloc[0] >= t1[-1] + scn.contact_period - 1e-9
+    assert first.energy.status.iloc[0] == dwelt.energy.status.iloc[0] == "ok"
+
+
+def test_the_dwell_leaves_the_run_before_the_first_separation_unchanged_to_the_last_bit(runs):
+    (_, first), (_, dwelt) = runs
+    a, b = first.timeseries, dwelt.timeseries
+    n = len(a)
+    assert len(b) > n
+    for col in a.columns:
+        assert np.array_equal(a[col].to_numpy(), b[col].to_numpy()[:n], equal_nan=True), col
+
+
+def test_a_second_impact_after_the_separation_adds_deformation_energy_and_the_balance_closes(runs):
+    (_, first), (_, dwelt) = runs
+    ts = dwelt.timeseries
+    t0 = first.penetration.end_time.iloc[0]
+    again = ts[(ts.t > t0) & (ts.normal_force != 0.0)]
+    assert len(again) > 10                                   # the ships touch again after the separation
+    e0 = first.energy.deformation_energy.iloc[0]
+    e1 = dwelt.energy.deformation_energy.iloc[0]
+    assert e1 > 1.005 * e0                                   # and the second impact crushes more
+    assert dwelt.penetration.contact_duration.iloc[0] > first.penetration.contact_duration.iloc[0]
+    assert abs(dwelt.energy.max_energy_balance_error.iloc[0]) < 5e-3
+
+
+def test_end_dwell_is_validated_and_left_out_of_the_hash_at_its_default():
+    d = read_toml(INLAND)
+    base = scenario_from_dict(d)
+    d["solver"] = {**d.get("solver", {}), "end_dwell": 0.0}
+    assert scenario_from_dict(d).hash == base.hash             # datasets written before it stay resumable
+    d["solver"]["end_dwell"] = 0.5
+    assert scenario_from_dict(d).hash != base.hash
+    d["solver"]["end_dwell"] = -1.0
+    with pytest.raises(ScenarioError) as exc:
+        scenario_from_dict(d)
+    assert str(exc.value).startswith("solver.end_dwell: must be in [0, 20] (got -1")
