@@ -16,7 +16,10 @@ around the member by a seeded generator (``numpy.random.default_rng(2026)``). Pe
   most 400, and half the time step — #16's reference) on the member's first eight cases: the worst
   error of the deformation energy and of the maximum penetration, how many of the cases are within
   the targets (0.1 %, 1 %), and how many of them end their contact at a different time in the two
-  runs (a momentary separation one run stops at and the other runs past: "ends≠").
+  runs (a momentary separation one run stops at and the other runs past: "ends≠");
+- on the same cases, what a second impact after a momentary separation changes (``solver.end_dwell
+  = 1`` against the default end at the first separation): the largest change of the deformation
+  energy and of the damage length ("2nd ΔE", "2nd ΔL").
 
 And for the whole family: all its cases over all its time (cases/s), and the spread of the cost per
 step (largest / smallest member).
@@ -92,10 +95,16 @@ def accuracy(scns, k=ACCURACY_CASES):
     """Default vs four-times refined (contact elements × 4, at most 400, and half the step) on the first
     ``k`` cases: the worst relative errors of energy and penetration, the number of cases within #16's
     targets (0.1 %, 1 %), and the number whose two runs' contact durations differ by more than
-    END_DIFFERS of the refined one's (one run ended at a momentary separation the other ran past)."""
-    e_err, p_err, within, ends = [], [], 0, 0
+    END_DIFFERS of the refined one's (one run ended at a momentary separation the other ran past).
+    And the default against ``solver.end_dwell = 1`` (a second impact simulated): the largest relative
+    change of the deformation energy and of the damage length."""
+    e_err, p_err, within, ends, e_dw, l_dw = [], [], 0, 0, [0.0], [0.0]
     for scn in scns[:k]:
         a = collsim.simulate(scn, timeseries=False)
+        c = collsim.simulate(scn.replace(**{"solver.end_dwell": 1.0}), timeseries=False)
+        e_dw.append(c.energy.deformation_energy.iloc[0] / a.energy.deformation_energy.iloc[0] - 1)
+        la, lc = a.penetration.damage_length.iloc[0], c.penetration.damage_length.iloc[0]
+        l_dw.append(lc / la - 1 if la > 0 else 0.0)
         fine = scn.replace(**{"solver.contact_elements": min(400, 4 * scn.solver.contact_elements),
                               "solver.time_step": scn.time_step / 2})
         b = collsim.simulate(fine, timeseries=False)
@@ -106,7 +115,7 @@ def accuracy(scns, k=ACCURACY_CASES):
         within += int(e <= 1e-3 and p <= 1e-2)
         da, db = a.penetration.contact_duration.iloc[0], b.penetration.contact_duration.iloc[0]
         ends += int(abs(da - db) > END_DIFFERS * db)
-    return max(e_err), max(p_err), within, ends
+    return max(e_err), max(p_err), within, ends, max(e_dw, key=abs), max(l_dw, key=abs)
 
 
 def run_member(name, path, over, n):
@@ -119,12 +128,13 @@ def run_member(name, path, over, n):
     costs = per_case_costs(packed, n)
     steps = out[:, L.OUT_N_STEPS]
     per_step = [c / s for c, s in zip(costs, steps) if s > 0]
-    e_err, p_err, within, ends = accuracy(scns)
+    e_err, p_err, within, ends, e_dw, l_dw = accuracy(scns)
     return {"member": name, "cases": n, "cases_per_s": n / wall, "cost_median_ms": 1e3 * statistics.median(costs),
             "cost_p95_ms": 1e3 * float(np.quantile(costs, 0.95)), "steps_median": float(np.median(steps)),
             "us_per_step": 1e6 * statistics.median(per_step), "ok": int(np.sum(status == L.STATUS_OK)),
             "energy_err_refined": e_err, "penetration_err_refined": p_err,
-            "accuracy_cases": min(ACCURACY_CASES, n), "within_targets": within, "ends_differ": ends, "wall_s": wall}
+            "accuracy_cases": min(ACCURACY_CASES, n), "within_targets": within, "ends_differ": ends,
+            "second_impact_energy": e_dw, "second_impact_damage_length": l_dw, "wall_s": wall}
 
 
 def main(argv=None) -> int:
@@ -137,14 +147,15 @@ def main(argv=None) -> int:
     n = 8 if args.quick else args.cases
     rows = [run_member(name, path, over, n) for name, path, over in MEMBERS]
     head = (f"{'member':38}{'cases/s':>9}{'median ms':>11}{'p95 ms':>9}{'steps':>7}{'µs/step':>9}{'ΔE ref':>9}"
-            f"{'Δδ ref':>9}{'within':>8}{'ends≠':>6}")
+            f"{'Δδ ref':>9}{'within':>8}{'ends≠':>6}{'2nd ΔE':>9}{'2nd ΔL':>9}")
     print(f"family of {len(rows)} members × {n} cases, memory radiation, {numba.get_num_threads()} threads")
     print(head)
     for r in rows:
         print(f"{r['member']:38}{r['cases_per_s']:9.0f}{r['cost_median_ms']:11.2f}{r['cost_p95_ms']:9.2f}"
               f"{r['steps_median']:7.0f}{r['us_per_step']:9.1f}{100 * r['energy_err_refined']:8.2f}%"
               f"{100 * r['penetration_err_refined']:8.2f}%{r['within_targets']:>5}/{r['accuracy_cases']}"
-              f"{r['ends_differ']:>6}")
+              f"{r['ends_differ']:>6}{100 * r['second_impact_energy']:+8.2f}%"
+              f"{100 * r['second_impact_damage_length']:+8.1f}%")
     total = sum(r["cases"] for r in rows) / sum(r["wall_s"] for r in rows)
     spread = max(r["us_per_step"] for r in rows) / min(r["us_per_step"] for r in rows)
     print(f"whole family: {total:.0f} cases/s; cost per step, largest / smallest member: {spread:.1f}×")
