@@ -245,7 +245,9 @@ def main(argv=None) -> int:
     # --- the kernel against the machine's own limit
     p = pack_batch(batch)
     out, status, path = run_chunk(*p.kernel_args())
-    flops = (FLOP_COLUMN * out[:, L.OUT_COLUMNS].sum() + FLOP_ELEMENT * out[:, L.OUT_ACTIVE].sum()
+    # the columns passed over (bounded to carry nothing: a comparison each) are not the columns' work
+    evaluated = out[:, L.OUT_COLUMNS].sum() - out[:, L.OUT_SKIPPED].sum()
+    flops = (FLOP_COLUMN * evaluated + FLOP_ELEMENT * out[:, L.OUT_ACTIVE].sum()
              + 7 * FLOP_RHS * out[:, L.OUT_N_STEPS].sum()) / n
     rate = flop_rate()
     vrate = vector_flop_rate()
@@ -254,9 +256,11 @@ def main(argv=None) -> int:
                     "measured_over_limit": (t_all / n) / limit, "vector_flop_rate_per_core": vrate,
                     "measured_over_vector_limit": (t_all / n) / (flops / (vrate * cores)),
                     "columns_per_case": out[:, L.OUT_COLUMNS].mean(), "active_per_case": out[:, L.OUT_ACTIVE].mean(),
+                    "passed_over_per_case": out[:, L.OUT_SKIPPED].mean(),
                     "steps_per_case": out[:, L.OUT_N_STEPS].mean()}
     lm = res["limit"]
-    print(f"\nwork per case: {lm['steps_per_case']:.0f} steps, {lm['columns_per_case']:.0f} columns visited, "
+    print(f"\nwork per case: {lm['steps_per_case']:.0f} steps, {lm['columns_per_case']:.0f} columns visited "
+          f"({lm['passed_over_per_case']:.0f} of them passed over), "
           f"{lm['active_per_case']:.0f} loaded elements → {flops / 1e6:.2f} Mflop; machine {rate / 1e9:.2f} Gflop/s "
           f"per core → limit {limit * 1e6:.0f} µs/case on {cores} cores; measured {t_all / n * 1e6:.0f} µs: "
           f"{lm['measured_over_limit']:.1f}× the limit (target <= 5×)")

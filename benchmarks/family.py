@@ -12,6 +12,8 @@ around the member by a seeded generator (``numpy.random.default_rng(2026)``). Pe
 - throughput on all cores (the batch kernel over its cases, after a warm-up);
 - cost per case, median and 95th percentile (each case run alone on one core, serial kernel);
 - steps per case and cost per step (median), the quantity #16 wants nearly constant across members;
+- the share of the columns visited that the column loop passed over, bounded to carry nothing
+  ("passed", docs/model.md §4 "Columns passed over");
 - accuracy of the default resolution against a four-times-refined run (contact elements × 4, at
   most 400, and half the time step — #16's reference) on the member's first eight cases: the worst
   error of the deformation energy and of the maximum penetration, how many of the cases are within
@@ -132,6 +134,7 @@ def run_member(name, path, over, n):
     return {"member": name, "cases": n, "cases_per_s": n / wall, "cost_median_ms": 1e3 * statistics.median(costs),
             "cost_p95_ms": 1e3 * float(np.quantile(costs, 0.95)), "steps_median": float(np.median(steps)),
             "us_per_step": 1e6 * statistics.median(per_step), "ok": int(np.sum(status == L.STATUS_OK)),
+            "passed_over": float(out[:, L.OUT_SKIPPED].sum() / max(out[:, L.OUT_COLUMNS].sum(), 1.0)),
             "energy_err_refined": e_err, "penetration_err_refined": p_err,
             "accuracy_cases": min(ACCURACY_CASES, n), "within_targets": within, "ends_differ": ends,
             "second_impact_energy": e_dw, "second_impact_damage_length": l_dw, "wall_s": wall}
@@ -146,13 +149,15 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     n = 8 if args.quick else args.cases
     rows = [run_member(name, path, over, n) for name, path, over in MEMBERS]
-    head = (f"{'member':38}{'cases/s':>9}{'median ms':>11}{'p95 ms':>9}{'steps':>7}{'µs/step':>9}{'ΔE ref':>9}"
+    head = (f"{'member':38}{'cases/s':>9}{'median ms':>11}{'p95 ms':>9}{'steps':>7}{'µs/step':>9}{'passed':>8}"
+            f"{'ΔE ref':>9}"
             f"{'Δδ ref':>9}{'within':>8}{'ends≠':>6}{'2nd ΔE':>9}{'2nd ΔL':>9}")
     print(f"family of {len(rows)} members × {n} cases, memory radiation, {numba.get_num_threads()} threads")
     print(head)
     for r in rows:
         print(f"{r['member']:38}{r['cases_per_s']:9.0f}{r['cost_median_ms']:11.2f}{r['cost_p95_ms']:9.2f}"
-              f"{r['steps_median']:7.0f}{r['us_per_step']:9.1f}{100 * r['energy_err_refined']:8.2f}%"
+              f"{r['steps_median']:7.0f}{r['us_per_step']:9.1f}{100 * r['passed_over']:7.0f}%"
+              f"{100 * r['energy_err_refined']:8.2f}%"
               f"{100 * r['penetration_err_refined']:8.2f}%{r['within_targets']:>5}/{r['accuracy_cases']}"
               f"{r['ends_differ']:>6}{100 * r['second_impact_energy']:+8.2f}%"
               f"{100 * r['second_impact_damage_length']:+8.1f}%")

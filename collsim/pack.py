@@ -216,6 +216,7 @@ def pack_case(scenario: Scenario) -> np.ndarray:
     row[L.CP_SLIDE] = sol.contact_slide * scenario.struck.length
     row[L.CP_ROLL_LIMIT] = math.radians(sol.roll_limit)
     row[L.CP_END_DWELL] = sol.end_dwell * scenario.contact_period
+    row[L.CP_COLUMN_SKIP] = 1.0
     if scenario.striking.bow.shape != "paraboloid":
         pack_table_bow_case(scenario, row)
     else:

@@ -36,13 +36,13 @@ from .integrator import N_STAGES, dp5_error_norm, dp5_solution, dp5_stage_state
 from .layout import (BOW_TABLE, GR_SECTION, N_GRID_FIELDS, SH_BOW_TAB, CP_FC_X, CP_FC_Y, CP_GLANCING, CP_GRID_DU, CP_GRID_DW, CP_GRID_HU, CP_GRID_HW,
                      CP_GRID_ZA, SH_BOW_SHAPE, N_DOF, S_PHI, S_PSI, S_R, S_V, S_Y, S_Z, BALANCE_LIMIT, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN,
                      CD_FT, CD_FX, CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_TIP_X, CD_TIP_Y, CD_TIP_Z,
-                     CD_VISITED, CD_VN, CP_ANGLE, CP_DRAG, CP_DT, CP_END_DWELL, CP_MIDPOINT_CONTACT, CP_N_ELEMENTS, CP_N_STEPS,
+                     CD_SKIPPED, CD_VISITED, CD_VN, CP_ANGLE, CP_DRAG, CP_DT, CP_END_DWELL, CP_MIDPOINT_CONTACT, CP_N_ELEMENTS, CP_N_STEPS,
                      CP_NU, CP_OUTPUT_INTERVAL, CP_RESTORING, CP_RHO, CP_ROLL_LIMIT, CP_SLIDE, CP_SPEED,
                      CP_STAGE_CONTACT, CP_STRUCK_SPEED, CP_X_CONTACT, GG_D0, GG_DU, GG_DW, GG_E1, GG_E2, GG_N,
                      GG_NU, GG_NW, GG_O, GG_PHI_C, GG_PLANE, GG_U0, GG_W0, GG_Z_DECK, GG_Z_KEEL, HF_CONTACT_A,
                      HF_CONTACT_B, HF_CRUSH_A, HF_CRUSH_B, HF_DRAG_A, HF_DRAG_B, HF_FRICTION_A, HF_FRICTION_B,
                      HF_RAD_A, HF_RAD_B, HF_VREG, N_CS, N_DIAG, N_ERR_STATE, N_GRID, N_HELD, N_ROT, N_STATE, N_TR,
-                     N_WK, OUT_ACTIVE, OUT_AVAILABLE, OUT_BALANCE, OUT_BENDING, OUT_COLUMNS, OUT_CONTACT_DUR,
+                     N_WK, OUT_ACTIVE, OUT_SKIPPED, OUT_AVAILABLE, OUT_BALANCE, OUT_BENDING, OUT_COLUMNS, OUT_CONTACT_DUR,
                      OUT_CRUSH_WORK, OUT_CRUSHED_VOLUME, OUT_DEFORMATION, OUT_DLEN, OUT_DRAG_A, OUT_DRAG_B,
                      OUT_DX_MAX, OUT_DX_MIN, OUT_DZ_MAX, OUT_DZ_MIN, OUT_ELASTIC, OUT_END_TIME, OUT_FRICTION,
                      OUT_KE_A, OUT_KE_B, OUT_MAX_BALANCE, OUT_MAX_BEND, OUT_MAX_ERR, OUT_MAX_FN, OUT_MAX_FT,
@@ -52,7 +52,7 @@ from .layout import (BOW_TABLE, GR_SECTION, N_GRID_FIELDS, SH_BOW_TAB, CP_FC_X, 
                      SH_KG, SH_LCG, SH_OSC_COUNT, SH_SS_COUNT, SH_SS_STATES, SH_T, SH_TIP_X, SH_TIP_Z, ST_A, ST_B,
                      STATUS_BALANCE, STATUS_BOW_OVERRUN, STATUS_GLANCING, STATUS_GRID_EXCEEDED,
                      STATUS_MAX_DURATION, STATUS_NO_CONTACT, STATUS_NON_FINITE, STATUS_OK, STATUS_ROLL_LIMIT,
-                     STATUS_SLOSH_ROOF, TR_ACTIVE, TR_COLUMNS, TR_E0, TR_MAX_BAL, TR_MAX_BEND, TR_MAX_ERR,
+                     STATUS_SLOSH_ROOF, TR_ACTIVE, TR_SKIPPED, TR_COLUMNS, TR_E0, TR_MAX_BAL, TR_MAX_BEND, TR_MAX_ERR,
                      TR_MAX_FN, TR_MAX_FT, TR_MAX_PEN, TR_MAX_WAVE, TR_N_HIST, TR_SLIDE, TR_STARTED, TR_T_FIRST,
                      TR_T_LAST, TR_TS_ROWS, TR_WMAX, TR_XMAX, TR_XMIN, TR_ZMAX, TR_ZMIN, TS_A, TS_B, TS_BALANCE,
                      TS_BEAM_P, TS_BEAM_PD, TS_BEND_DEFL, TS_E_BEND, TS_E_DEF, TS_E_DRAG_A, TS_E_DRAG_B,
@@ -411,6 +411,7 @@ def track(trk, hist, t, diag, y):
     """Keep the maxima, the damage box and the tip history of the evaluation just made."""
     trk[TR_COLUMNS] += diag[CD_VISITED]
     trk[TR_ACTIVE] += diag[CD_ACTIVE]
+    trk[TR_SKIPPED] += diag[CD_SKIPPED]
     if diag[CD_NSUM] > 0.0:
         if trk[TR_STARTED] < 0.5:
             trk[TR_STARTED] = 1.0
@@ -558,6 +559,7 @@ def write_energies(out, y, case, trk, status):
     out[OUT_MAX_WAVE] = trk[TR_MAX_WAVE]
     out[OUT_COLUMNS] = trk[TR_COLUMNS]
     out[OUT_ACTIVE] = trk[TR_ACTIVE]
+    out[OUT_SKIPPED] = trk[TR_SKIPPED]
     out[OUT_MAX_BEND] = trk[TR_MAX_BEND]
     out[OUT_CRUSH_WORK] = y[W_CRUSH]
     out[OUT_BALANCE] = _energy_balance(y, sa, sb, osc, e0)

@@ -82,7 +82,9 @@ from .sides import (cell_half_extents, cumulative_pressure, depth_share, has_mem
                     member_pressure, rupture_begin, rupture_end)
 from .fronts import (edge_fraction, face_point_table, grid_box, rows_offset, table_deepest, table_footprint,
                      table_heights)
-from .layout import (BOW_TABLE, GR_DEPTH, GR_SECTION, BT_XREF, CS_BEYOND, CS_DOFF, CS_TABLE, CS_PEN, SH_BOW_SHAPE, N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
+from .layout import (BOW_TABLE, CD_SKIPPED, CP_COLUMN_SKIP, CS_SKIP_BEND, CS_SKIP_DM, CS_SKIP_DW, CS_SKIP_M, CS_SKIP_N,
+                     CS_SKIP_R, CS_SKIP_TIP, CS_SKIP_W, CS_SKIPPED,
+                     GR_DEPTH, GR_SECTION, GR_SKIP, GR_SKIP_R, BT_XREF, CS_BEYOND, CS_DOFF, CS_TABLE, CS_PEN, SH_BOW_SHAPE, N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
                      CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VISITED,
                      CD_VN, CP_BREACH_OUTER, CP_DT, CP_LAYERS, CP_MEMBER_W, CP_MIDPOINT_CONTACT, CP_MU,
                      CS_LAYER_TMP, CS_LAYER_V0, MAX_LAYERS, CP_SIGMA, CP_SPEED, CP_SPRINGBACK, CS_ACTIVE, CS_ALPHA, CS_CF, CS_CM,
@@ -310,8 +312,9 @@ def face_point(fr, uc, wc):
 def coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table):
     """Fraction of the element below the side plane: the face's depth over the cell as its quadratic
     (:func:`curved_coverage` where the cell straddles the plane).  G = (1, G_y, G_z) is the front's gradient, H (h_yy, h_yz,
-    h_zz) its Hessian and gss = dᵀHd.  Returns (cov, s_u, s_w, s_uu, s_ww): the face's slope and
-    curvature along the column per unit u and w, then the cell-mean depth and the depth range ε."""
+    h_zz) its Hessian and gss = dᵀHd.  Returns (cov, s_u, s_w, s_uu, s_ww, dm, ε, e_c): the face's slope
+    and curvature along the column per unit u and w, then the cell-mean depth, the depth range ε and
+    the depth's curvature term e_c (the cell lies wholly on one side of the plane where |depth| ≥ ε/2 + e_c)."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
      gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
@@ -346,7 +349,7 @@ def coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table):
         cov = 1.0 if depth > 0.0 else 0.0
     else:
         cov = curved_coverage(depth, pu, pw, cuu, cuw, cww, du, dw)
-    return cov, su, sw, suu, sww, dm, eps
+    return cov, su, sw, suu, sww, dm, eps, ec
 
 
 #: rows per cell in :func:`curved_coverage`
@@ -534,8 +537,9 @@ def front_point(fr, bw, uc, wc, table):
 def column_element(i, j, fr, bw, cp, table, layered):
     """The element of column (i, j): where the bow's front meets the column and how much of the cell
     lies below the side plane.  Returns (found, depth, cov, s, sq, qx, qy, qz − z_t, pz, s_u, s_w,
-    s_uu, s_ww, G_y, G_z, h_yy, h_yz, h_zz, dz_lo, dz_hi, dm, ε, edge) (dz_lo, dz_hi, edge:
-    :func:`front_point`; dm, ε: the element's mean depth and depth range, :func:`coverage`; cov is
+    s_uu, s_ww, G_y, G_z, h_yy, h_yz, h_zz, dz_lo, dz_hi, dm, ε, edge, e_c) (dz_lo, dz_hi, edge:
+    :func:`front_point`; dm, ε, e_c: the element's mean depth, depth range and the depth's curvature
+    term over the cell, :func:`coverage`; cov is
     the covered fraction of the whole cell, a table's ``edge`` not applied); ``found`` is False
     without a face on the described bow between keel and deck, and then cov is −1 if the front
     beyond the described bow is in the side."""
@@ -554,11 +558,11 @@ def column_element(i, j, fr, bw, cp, table, layered):
             beyond = (found and margin < 0.0 and edge > 0.0 and z_keel <= pz <= z_deck
                       and depth_o + uc * ne1 + wc * ne2 + s * cosa > 0.0)
         return (False, 0.0, -1.0 if beyond else 0.0, s, sq, qx, qy, qzr, pz, 0.0, 0.0, 0.0, 0.0, Gy, Gz, hyy,
-                hyz, hzz, dz_lo, dz_hi, 0.0, 0.0, 0.0)
+                hyz, hzz, dz_lo, dz_hi, 0.0, 0.0, 0.0, 0.0)
     depth = depth_o + uc * ne1 + wc * ne2 + s * cosa
-    cov, su, sw, suu, sww, dm, eps = coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table)
+    cov, su, sw, suu, sww, dm, eps, ec = coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table)
     return (True, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz, dz_lo, dz_hi, dm,
-            eps, edge)
+            eps, edge, ec)
 
 
 @jit(inline="always")
@@ -764,6 +768,91 @@ def crushed_extent(depth, au, aw, hu, hw, px, pz, xu, xw, zu, zw):
     return lo_x, hi_x, lo_z, hi_z
 
 
+#: the largest |G|/(G·d) (the face's secant along the column) of a column that may be passed over
+SKIP_SECANT = 10.0
+
+
+@jit(inline="always")
+def skip_bound(fr, depth, dold, cov, eps, ec, suu, sww, sq, qx, qy, qzr, Gy, Gz, pen, dm_v, dm_w):
+    """How long a paraboloid's column, just evaluated, is bounded to carry nothing (docs/model.md §4
+    "Columns passed over"): (δ, R) — it does so while the distance any point of the bow near it has
+    moved relative to B's side stays below δ, that distance bounded by M_v + R·M_w (the budgets of
+    :func:`skip_budget`: the tip's travel and the bow's turn); δ = 0: not passed over.  Two kinds of column qualify:
+
+    - *above the plane*: the whole cell above the side plane (cov = 0 by |depth| ≥ ε/2 + e_c);
+    - *deep in its crater*: neither at the front nor within the springback (:func:`crater_state`).
+
+    Such a column stays so while its face point stays below a depth ``cap``: −(ε + 2e_c) above the
+    plane; in the crater, the recorded depth less the springback or twice the crest allowance
+    ⅛|δ''|Δ² (twice the terms of this evaluation, for their change as the face point moves).  The
+    bow is convex: its tangent plane at the face point q bounds it, so every point of the column
+    deeper than q by Δs is at least Δs·(G·d)/|G| from the bow, and the face point advances along the
+    column by at most |G|/(G·d) × the distance the bow's points have moved: δ = (cap − depth)/(cos α ·
+    |G|/(G·d)).  Only points of the bow that come within δ of the column's part between the depth
+    ``cap`` and the bow's deepest reach (``pen`` + δ) can reach it; their distance from the tip, R,
+    is at most |q − tip| + (pen − depth)/cos α + δ·(1 + 1/cos α), the lever arm of the rotation.  A
+    column whose face is steeper than SKIP_SECANT against it is not passed over, nor one whose δ the
+    budgets' growth over the last step (``dm_v``, ``dm_w``) would use up: it is evaluated at the next update
+    anyway (so that the bound's square roots are not taken for nothing).  Above the plane the
+    recorded depth may then miss a rise that stays below the cap: only its positive part and the
+    gap of a covered element read it, and an element covered later lies above the cap, so its gap is
+    negative either way (at the front, the springback whole)."""
+    (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
+     ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
+    if not (cosa > 0.0 and sq > 0.0):
+        return 0.0, 0.0
+    if cov <= 0.0:
+        if depth > -(0.5 * eps + ec):                 # covered by the curved test only: not passed over
+            return 0.0, 0.0
+        cap = -(eps + 2.0 * ec)
+    else:
+        gap = dold - depth
+        dcell = 0.125 * abs(cosa) * (abs(suu) * du * du + abs(sww) * dw * dw)
+        if not (gap > dcell and gap >= springback):   # at the front or springing back
+            return 0.0, 0.0
+        cap = dold - max(springback, 2.0 * dcell)
+    if not (cap - depth) * sq > cosa * dm_v:         # δ ≤ (cap − depth)·(G·d)/cos α: not a step's worth
+        return 0.0, 0.0
+    secant = math.sqrt(1.0 + Gy * Gy + Gz * Gz) / sq
+    if secant > SKIP_SECANT:
+        return 0.0, 0.0
+    delta = (cap - depth) / (cosa * secant)
+    reach = (math.sqrt((qx - xt) * (qx - xt) + qy * qy + qzr * qzr) + max(pen - depth, 0.0) / cosa
+             + delta * (1.0 + 1.0 / cosa))
+    if not delta > dm_v + reach * dm_w:
+        return 0.0, 0.0
+    return delta, reach
+
+
+@jit(inline="always")
+def record_column(grid, i, j, update, skip_on, sk, fr, depth, dold, fold, edge, cov, eps, ec, suu, sww, sq, qx, qy,
+                  qzr, Gy, Gz):
+    """An evaluated column's records: with ``update`` the crush history (the deepest depth, the crushed
+    part of the section); with ``skip_on`` the bound up to which it may be passed over
+    (:func:`skip_bound`; ``sk`` = the motion budgets M_v, M_w of this update, the penetration, and the
+    budgets' growth over the last step), GR_SKIP = M_v + M_w·R + δ and GR_SKIP_R = −R: the column is
+    passed over while M_v' − M_w'·GR_SKIP_R < GR_SKIP (stored negated, so that the grid's VIRGIN
+    start never passes a column over)."""
+    if update:
+        if depth > dold:
+            grid[i, j, GR_DEPTH] = depth
+        if depth > 0.0 and edge > fold:
+            grid[i, j, GR_SECTION] = edge
+    if skip_on:
+        m_v, m_w, pen, dm_v, dm_w = sk
+        delta, reach = skip_bound(fr, depth, dold, cov, eps, ec, suu, sww, sq, qx, qy, qzr, Gy, Gz, pen, dm_v, dm_w)
+        if delta > 0.0:
+            grid[i, j, GR_SKIP] = m_v + m_w * reach + delta
+            grid[i, j, GR_SKIP_R] = -reach
+
+
+@jit(inline="always")
+def _widen(xmin, xmax, zmin, zmax, xlo, xhi, zlo, zhi):
+    """The damage extents widened by an element's or a lid's."""
+    return min(xmin, xlo), max(xmax, xhi), min(zmin, zlo), max(zmax, zhi)
+
+
 @jit(inline="always")
 def _accumulate(Fx, Fy, Fz, Mx, My, Mz, qx, qy, qz, fx, fy, fz):
     """(F + f, M + q × f): a force f at q added to a force and its moment about A's COG."""
@@ -788,24 +877,27 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, cp, tabl
     beyond = 0
     xmin, xmax, zmin, zmax = math.inf, -math.inf, math.inf, -math.inf
     o_r = rows_offset(bw) if table else 0
+    skip_on = update and not table and cp[CP_COLUMN_SKIP] > 0.5     # columns may be passed over (skip_bound)
+    sk = (cs[CS_SKIP_M], cs[CS_SKIP_W], cs[CS_PEN], cs[CS_SKIP_DM], cs[CS_SKIP_DW])
+    skipped = 0
     for i in range(i0, i1):
         ja, jb = j0, j1
         if table:                                 # the row's columns that can be in contact (table_footprint)
             ja, jb = max(j0, int(cs[o_r + 2 * i])), min(j1, int(cs[o_r + 2 * i + 1]))
         for j in range(ja, jb):
+            if skip_on and sk[0] - sk[1] * grid[i, j, GR_SKIP_R] < grid[i, j, GR_SKIP]:   # bounded to carry nothing
+                skipped += 1
+                continue
             (found, depth, cov, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz,
-             hzz, dz_lo, dz_hi, dm, eps, edge) = column_element(i, j, fr, bw, cp, table, layered)
+             hzz, dz_lo, dz_hi, dm, eps, edge, ec) = column_element(i, j, fr, bw, cp, table, layered)
             if not found:
                 if table and cov < 0.0:
                     beyond += 1
                 continue
             dold = grid[i, j, GR_DEPTH]
             fold = grid[i, j, GR_SECTION]
-            if update:                            # the crush history: depth, crushed part of the section
-                if depth > dold:
-                    grid[i, j, GR_DEPTH] = depth
-                if depth > 0.0 and edge > fold:
-                    grid[i, j, GR_SECTION] = edge
+            record_column(grid, i, j, update, skip_on, sk, fr, depth, dold, fold, edge, cov, eps, ec, suu, sww, sq,
+                          qx, qy, qzr, Gy, Gz)
             if cov <= 0.0:
                 continue
             if table and edge < 1.0 and edge > fold:      # a lid (deck, lowest line) into the section
@@ -815,10 +907,7 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, cp, tabl
                     cFx, cFy, cFz, cMx, cMy, cMz = _accumulate(cFx, cFy, cFz, cMx, cMy, cMz, qx_, qy_, qz_, 0.0,
                                                                0.0, fz)
                     Fx, Fy, Fz, Mx, My, Mz = _accumulate(Fx, Fy, Fz, Mx, My, Mz, qx_, qy_, qz_, 0.0, 0.0, fz)
-                    xmin = min(xmin, xlo)
-                    xmax = max(xmax, xhi)
-                    zmin = min(zmin, zlo)
-                    zmax = max(zmax, zhi)
+                    xmin, xmax, zmin, zmax = _widen(xmin, xmax, zmin, zmax, xlo, xhi, zlo, zhi)
             (loaded, damaged, dn, qx, qy, qz, fx, fy, fz, ftx, fty, ftz, cfx, cfy, cfz, xlo, xhi, zlo, zhi,
              m_crush, pzk) = element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, edge, s, sq, qx, qy, qzr, pz, su,
                                           sw, suu, sww, Gy, Gz, hyy, hyz, hzz, bw, cp, table, layered)
@@ -834,10 +923,7 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, cp, tabl
                 if table:               # the crushed part of a cell across the bow's deck or lowest line ends there
                     zlo = max(zlo, pzk + dz_lo)
                     zhi = min(zhi, pzk + dz_hi)
-                xmin = min(xmin, xlo)
-                xmax = max(xmax, xhi)
-                zmin = min(zmin, zlo)
-                zmax = max(zmax, zhi)
+                xmin, xmax, zmin, zmax = _widen(xmin, xmax, zmin, zmax, xlo, xhi, zlo, zhi)
     _put3(cs, CS_F, Fx, Fy, Fz)
     _put3(cs, CS_M, Mx, My, Mz)
     _put3(cs, CS_FF, fFx, fFy, fFz)
@@ -847,6 +933,7 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, cp, tabl
     cs[CS_NSUM] = nsum
     cs[CS_ACTIVE] = active
     cs[CS_BEYOND] = beyond
+    cs[CS_SKIPPED] = skipped
     cs[CS_XMIN] = xmin
     cs[CS_XMAX] = xmax
     cs[CS_ZMIN] = zmin
@@ -894,6 +981,7 @@ def contact_eval(y, case, ws, update):
     cs[CS_XMAX] = -math.inf
     cs[CS_ZMIN] = math.inf
     cs[CS_ZMAX] = -math.inf
+    cs[CS_SKIPPED] = 0.0
     grid_out = False
     overrun = False
     visited = 0
@@ -914,6 +1002,8 @@ def contact_eval(y, case, ws, update):
         rupturing, first = rupture_begin(cp, cs, pen, vn, cp[CP_MIDPOINT_CONTACT] > 0.5)
         if first:                                  # no record yet: the volumes before this update
             layer_volumes(gg, grid, cp, cs, CS_LAYER_V0)
+    if update and sa[SH_BOW_SHAPE] != BOW_TABLE and cp[CP_COLUMN_SKIP] > 0.5:
+        skip_budget(sa, gg, cs, Rs[R_BA], y)
     if i1 > i0 and j1 > j0:
         fr = load_frame(sa, sb, cp, gg, cs)
         integrate_columns(i0, i1, j0, j1, grid, update, vreg, fr, cs, cp, sa[SH_BOW_SHAPE] == BOW_TABLE,
@@ -923,6 +1013,35 @@ def contact_eval(y, case, ws, update):
     if rupturing:
         rupture_end(cp, gg, grid, cs, r0, r1, cp[CP_MIDPOINT_CONTACT] > 0.5, cs[CS_LAYER_TMP:CS_LAYER_TMP + MAX_LAYERS])
     write_contact(sa, sb, gg, Rs[R_BA], cs, held, diag, grid_out, visited, overrun)
+
+
+@jit(inline="always")
+def skip_budget(sa, gg, cs, RBA, y):
+    """Advance the motion budgets to this update (after ``contact_frame``), from the pose of A in B's
+    frame at this update and the last: CS_SKIP_M sums how far the bow's tip has moved (|Δ(R_BA·tip + t)|,
+    with any shift of the side by the girder's deflection, φ taken at the moving contact point), and
+    CS_SKIP_W how far the bow has turned (‖ΔR_BA‖, Frobenius, at least the spectral norm).  A point of
+    the bow at R from its tip has then moved by at most M_v + R·M_w between any two updates (the
+    triangle inequality over the updates between): the poses alone, whatever the motion between them
+    (:func:`skip_bound`)."""
+    xt, zt = sa[SH_TIP_X], sa[SH_TIP_Z]
+    bend = gg[GG_PHI_C] * y[BEAM_P]
+    dtip2 = 0.0
+    drot2 = 0.0
+    for i in range(3):
+        tip = RBA[i, 0] * xt + RBA[i, 2] * zt + cs[CS_T + i]
+        dtip2 += (tip - cs[CS_SKIP_TIP + i]) ** 2
+        cs[CS_SKIP_TIP + i] = tip
+        for j in range(3):
+            drot2 += (RBA[i, j] - cs[CS_SKIP_R + 3 * i + j]) ** 2
+            cs[CS_SKIP_R + 3 * i + j] = RBA[i, j]
+    if cs[CS_SKIP_N] > 0.0:                   # the first update has no pose before it
+        cs[CS_SKIP_DM] = math.sqrt(dtip2) + abs(bend - cs[CS_SKIP_BEND])
+        cs[CS_SKIP_DW] = math.sqrt(drot2)
+    cs[CS_SKIP_M] += cs[CS_SKIP_DM]
+    cs[CS_SKIP_W] += cs[CS_SKIP_DW]
+    cs[CS_SKIP_BEND] = bend
+    cs[CS_SKIP_N] += 1.0
 
 
 @jit
@@ -967,6 +1086,7 @@ def write_contact(sa, sb, gg, RBA, cs, held, diag, grid_out, visited, overrun):
     diag[CD_GRID_OUT] = 1.0 if grid_out else 0.0
     diag[CD_ACTIVE] = cs[CS_ACTIVE]
     diag[CD_VISITED] = visited
+    diag[CD_SKIPPED] = cs[CS_SKIPPED]
     diag[CD_DX_MIN] = cs[CS_XMIN]
     diag[CD_DX_MAX] = cs[CS_XMAX]
     diag[CD_DZ_MIN] = cs[CS_ZMIN]

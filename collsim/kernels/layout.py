@@ -133,6 +133,7 @@ CP_N_ELEMENTS = _s.take()   # contact elements across the expected patch (the ce
 CP_SLIDE = _s.take()        # sliding allowance of the crush grid [m]
 CP_ROLL_LIMIT = _s.take()   # roll limit [rad]
 CP_END_DWELL = _s.take()    # the time out of contact that ends the run after a separation [s] (0: the first)
+CP_COLUMN_SKIP = _s.take()  # 1.0: the paraboloid's column loop passes over columns bounded to carry nothing (contact.py)
 CP_FC_X = _s.take()         # table bows: the front point that touches the side first, A body x, y [m]
 CP_FC_Y = _s.take()
 CP_GLANCING = _s.take()     # table bows: 1.0 when that point is beyond the described bow
@@ -259,6 +260,7 @@ CD_DZ_MAX = _s.take()
 CD_VN = _s.take()           # normal approach speed of the deepest bulb point [m/s] (+ = inwards)
 CD_QX = _s.take(3)          # deepest bulb point, A body frame [m]
 CD_VISITED = _s.take()      # columns visited (a paraboloid: the bounding box of its immersed cap; a table: its rows' ranges)
+CD_SKIPPED = _s.take()      # of them, columns passed over (bounded to carry nothing: contact.skip_bound)
 N_DIAG = _s.n
 
 # ---------------------------------------------------------------- contact scratch
@@ -315,6 +317,15 @@ CS_LAYER_V0 = _s.take(MAX_LAYERS)   #  its crushed volume before this evaluation
 CS_LAYER_H1 = _s.take(MAX_LAYERS)   #  its crushed volume after the last two evaluations near the breach [m3]
 CS_LAYER_H2 = _s.take(MAX_LAYERS)
 CS_LAYER_TMP = _s.take(MAX_LAYERS)  # scratch of the layers' volumes
+CS_SKIP_M = _s.take()       # motion budgets (contact.skip_budget): how far the bow's tip has moved relative to B's
+CS_SKIP_W = _s.take()       #  side [m], how far the bow has turned [rad], summed over the updates
+CS_SKIP_DM = _s.take()      # what the two budgets grew by at the last update [m], [rad]
+CS_SKIP_DW = _s.take()
+CS_SKIP_TIP = _s.take(3)    # the bow's tip in B's frame at the last update [m]
+CS_SKIP_R = _s.take(9)      # R_BA at the last update (row-major)
+CS_SKIP_N = _s.take()       # updates so far
+CS_SKIP_BEND = _s.take()    # the girder's deflection at the contact at the last update [m]
+CS_SKIPPED = _s.take()      # columns passed over in this evaluation
 N_CS = _s.n
 CS_TABLE = N_CS             # table bows: the bow's block of the bow table (BT_*) follows, copied per case
 
@@ -361,6 +372,7 @@ TR_MAX_WAVE = _s.take()     # maximum sloshing wall elevation / freeboard
 TR_MAX_BEND = _s.take()     # maximum |bending deflection| at the contact [m]
 TR_COLUMNS = _s.take()      # contact columns visited, summed over the steps
 TR_ACTIVE = _s.take()       # loaded elements, summed over the steps
+TR_SKIPPED = _s.take()      # columns passed over, summed over the steps
 TR_TS_ROWS = _s.take()      # time-series rows written
 TR_PEN_PREV = _s.take()     # penetration and its evaluation time at the previous step [m, s]
 TR_TE_PREV = _s.take()
@@ -392,6 +404,9 @@ N_GRID = _s.n
 _s = _Slots()
 GR_DEPTH = _s.take()        # deepest depth the front reached [m]
 GR_SECTION = _s.take()      # part of the column's section crushed (< 1 where a table bow's lid crossed it)
+GR_SKIP = _s.take()         # the column carries nothing while M_v − M_w·GR_SKIP_R is below this [m] (contact.skip_bound)
+GR_SKIP_R = _s.take()       # minus the lever arm R of the bow's rotation in that test [m] (negative: VIRGIN, as
+                            #  the grid starts, never passes a column over)
 N_GRID_FIELDS = _s.n
 
 # ---------------------------------------------------------------- result row
@@ -432,6 +447,7 @@ OUT_MAX_WAVE = _s.take()    # max sloshing wall elevation / tank freeboard (> 1:
 OUT_MAX_BEND = _s.take()    # max |bending deflection| at the contact point [m]
 OUT_COLUMNS = _s.take()     # contact columns visited over the run (work counter for benchmarks)
 OUT_ACTIVE = _s.take()      # contact elements that carried traction, summed over the steps
+OUT_SKIPPED = _s.take()     # of the columns visited, those passed over (contact.skip_bound), summed over the steps
 OUT_CRUSH_WORK = _s.take()  # work of the crushing tractions [J] (σ_c × crushed volume, if exact)
 OUT_CRUSHED_VOLUME = _s.take()  # side material the bow passed through, from the crush history [m3]
 OUT_MEMBER_E = _s.take(N_MEMBERS)  # Σ pressure × crushed volume of the layers of each member type [J]
