@@ -451,8 +451,17 @@ def crater_state(fr, gap, suu, sww):
         elastic = max(0.0, 1.0 - max(gap, 0.0) / springback)
     else:
         elastic = 0.0
-    dcell = 0.125 * abs(cosa) * (abs(suu) * du * du + abs(sww) * dw * dw)
-    return gap <= dcell, elastic
+    return gap <= crest_allowance(fr, suu, sww), elastic
+
+
+@jit(inline="always")
+def crest_allowance(fr, suu, sww):
+    """⅛·|δ''|·Δ²: the depth deficit of a curved face half a cell past its crest, how far behind its
+    column's recorded depth an element still counts as at the front (:func:`crater_state`)."""
+    (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
+     ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
+    return 0.125 * abs(cosa) * (abs(suu) * du * du + abs(sww) * dw * dw)
 
 
 @jit(inline="always")
@@ -807,11 +816,10 @@ def skip_bound(fr, depth, dold, cov, eps, ec, suu, sww, sq, qx, qy, qzr, Gy, Gz,
             return 0.0, 0.0
         cap = -(eps + 2.0 * ec)
     else:
-        gap = dold - depth
-        dcell = 0.125 * abs(cosa) * (abs(suu) * du * du + abs(sww) * dw * dw)
-        if not (gap > dcell and gap >= springback):   # at the front or springing back
+        front, elastic = crater_state(fr, dold - depth, suu, sww)
+        if front or elastic > 0.0:                    # at the front or springing back
             return 0.0, 0.0
-        cap = dold - max(springback, 2.0 * dcell)
+        cap = dold - max(springback, 2.0 * crest_allowance(fr, suu, sww))
     if not (cap - depth) * sq > cosa * dm_v:         # δ ≤ (cap − depth)·(G·d)/cos α: not a step's worth
         return 0.0, 0.0
     secant = math.sqrt(1.0 + Gy * Gy + Gz * Gz) / sq
@@ -1002,7 +1010,7 @@ def contact_eval(y, case, ws, update):
         rupturing, first = rupture_begin(cp, cs, pen, vn, cp[CP_MIDPOINT_CONTACT] > 0.5)
         if first:                                  # no record yet: the volumes before this update
             layer_volumes(gg, grid, cp, cs, CS_LAYER_V0)
-    if update and sa[SH_BOW_SHAPE] != BOW_TABLE and cp[CP_COLUMN_SKIP] > 0.5:
+    if update:                                     # read by the column loop where it may pass columns over
         skip_budget(sa, gg, cs, Rs[R_BA], y)
     if i1 > i0 and j1 > j0:
         fr = load_frame(sa, sb, cp, gg, cs)
