@@ -347,24 +347,91 @@ def _push_work(scn, depth, n=240):
     return work
 
 
-def test_an_impact_on_a_web_frame_resists_by_the_webs_folding_force():
-    """Pushed 0.6 m into the side at midship (within the double side, the bulb's cut ±0.81 m long),
-    on a web frame and between two webs 2 m apart (at ±1 m, not reached): the web adds exactly its
-    line force × the area of its cut, q_w·(4b/3)·δ^1.5/√c for the paraboloid's section through its
-    plane — so the impact on the frame absorbs more, by that much (5 %)."""
-    # 96 elements: at the default 48 the difference is q_w × one cell's height short at every depth
-    # (29 kN of 74–362 kN), the web then running through the column on the bulb's axis — not resolved yet
-    on = double_hull_scenario(**{"struck.side.double_hull.web_x": 0.0, "solver.contact_elements": 96})
-    off = double_hull_scenario(**{"struck.side.double_hull.web_x": 1.0, "solver.contact_elements": 96})
-    bow = on.striking.bow
+def _cut_area(bow, offset, half, delta, n=20001):
+    """Area [m²] of a member's plane crossed by the paraboloid pushed along its axis, normal to the side,
+    to ``delta``: ∫_0^δ the chord 2·half·sqrt((δ − d)/c − offset²) of the bow's section at the depth d
+    through the plane (``offset``: the plane's distance from the axis over the section's other half axis)."""
+    dd = np.linspace(0.0, delta, n)
+    return np.trapezoid(2 * half * np.sqrt(np.clip((delta - dd) / bow.c - offset ** 2, 0.0, None)), dd)
+
+
+@pytest.mark.parametrize("family", ["web", "stringer"])
+def test_a_member_resists_by_its_folding_force_times_the_area_of_its_cut(family):
+    """Pushed 0.6 m into the side normally (the bulb's cut 1.62 m wide and 1.30 m high), at the default
+    resolution, with one web frame (or one stringer) at offsets from the bulb's axis up to 0.9 of the
+    cut's half width (or height), and the other members out of reach: the work beyond that of the same
+    push with the member out of reach is q × the area of the member's plane the bulb crossed, the
+    closed form :func:`_cut_area`.  Within 0.5 % (measured at most 0.02 %, but 0.12 % for the stringer at
+    0.9): each element carries the trace of the member's plane across its own cell, where its
+    quadratic depth is within the double side.  Spread over the two nearest columns by a tent one cell wide, as before, the webs were
+    3 % short on the axis and 13–35 % over at 0.8–0.9 of the half width (measured)."""
+    web = family == "web"
+    far = {"struck.side.double_hull.web_x": 1.0} if web else {
+        "struck.side.double_hull.stringer_spacing": 3.9, "struck.side.double_hull.stringer_z": 3.9}
+    base = double_hull_scenario(**far)
+    bow = base.striking.bow
     delta = 0.6
-    assert bow.a * math.sqrt(delta / bow.c) < 1.0
-    q_w = on.struck.side.structure().members[0]
-    expect = q_w * (4 * bow.b / 3) * delta ** 1.5 / math.sqrt(bow.c)
-    diff = _push_work(on, delta) - _push_work(off, delta)
-    print(f"\nweb frame: work difference {diff:.5g} J, closed form {expect:.5g} J")
-    assert diff > 0
-    assert diff == pytest.approx(expect, rel=0.05)
+    zt = bow.tip[1] + base.struck.draught - base.striking.draught      # the bulb's axis above B's keel
+    half_x, half_z = bow.a * math.sqrt(delta / bow.c), bow.b * math.sqrt(delta / bow.c)
+    assert half_x < 1.0 and zt + half_z < 3.9 and zt - half_z > 0      # the other members out of reach
+    q = base.struck.side.structure().members[0 if web else 3]
+    w0 = _push_work(base, delta)
+    for f in (0.0, 0.37, 0.8, 0.9):
+        if web:
+            on = base.replace(**{"struck.side.double_hull.web_x": -f * half_x})
+            expect = q * _cut_area(bow, f * half_x / bow.a, bow.b, delta)
+        else:
+            on = base.replace(**{"struck.side.double_hull.stringer_z": zt - f * half_z})
+            expect = q * _cut_area(bow, f * half_z / bow.b, bow.a, delta)
+        diff = _push_work(on, delta) - w0
+        print(f"\n{family} at {f:.2f} of the half cut: work difference {diff:.6g} J, closed form {expect:.6g} J")
+        assert diff == pytest.approx(expect, rel=5e-3)
+
+
+def test_member_traces_across_the_cells_add_up_to_the_line_and_load_where_the_depth_says():
+    """``sides.cell_chord``: over a grid of cells, the measures of a member's traces across the cells
+    (its plane's line x_u·Δu + x_w·Δw = r, ∫∫ δ(x_u·Δu + x_w·Δw − r) over each) add up to the line's
+    length across the grid / |g|, for lines at random orientations and offsets, one parallel to the
+    cells' sides, one across them and one on the boundary of two cells (half in each); and
+    ``contact._family_lines`` loads the part of a trace where the element's quadratic depth is within
+    0 … w, against sampling the trace."""
+    from collsim.kernels.contact import _family_lines
+    from collsim.kernels.sides import cell_chord, member_reach
+    rng = np.random.default_rng(3)
+    hu, hw, n = 0.04, 0.03, 12
+    lines = [(*rng.normal(size=2), rng.uniform(-0.2, 0.2)) for _ in range(20)]
+    lines += [(1.0, 0.0, 0.0123), (0.0, 0.8, -0.05), (1.0, 0.0, 2 * hu * 3 + hu)]
+    for xu, xw, r in lines:
+        along_w = abs(xu) >= abs(xw)            # the line runs along w across the cells
+        nu, nw = (3 * n, n) if along_w else (n, 3 * n)
+        total = 0.0
+        for i in range(-nu, nu + 1):
+            for j in range(-nw, nw + 1):
+                rr = r - xu * 2 * hu * i - xw * 2 * hw * j
+                if abs(rr) <= member_reach(xu, xw, hu, hw):
+                    h, inv = cell_chord(rr, xu, xw, hu, hw)[4:]
+                    total += 2 * h * inv
+        exact = 2 * (2 * nw + 1) * hw / abs(xu) if along_w else 2 * (2 * nu + 1) * hu / abs(xw)
+        assert total == pytest.approx(exact, rel=1e-6), (xu, xw, r)     # the ramp blurs a boundary by 1e-9
+    for _ in range(200):
+        xu, xw = rng.normal(size=2)
+        r = rng.uniform(-1.0, 1.0) * (abs(xu) * hu + abs(xw) * hw)
+        depth, pu, pw, wm = rng.uniform(-0.05, 0.1), *rng.normal(size=2), 0.06
+        cuu, cww = rng.normal(size=2) * 20
+        load, line = _family_lines(1.0, r, 1e6, 0.0, xu, xw, hu, hw, depth, pu, pw, cuu, cww, wm)
+        t = np.linspace(-1.0, 1.0, 400_001)
+        if abs(xu) >= abs(xw):
+            w = t * hw
+            u = (r - xw * w) / xu
+            dt = hw / abs(xu)
+        else:
+            u = t * hu
+            w = (r - xu * u) / xw
+            dt = hu / abs(xw)
+        inside = (np.abs(u) <= hu) & (np.abs(w) <= hw)
+        d = depth + pu * u + pw * w + 0.5 * (cuu * u * u + cww * w * w)
+        assert line == pytest.approx(2 * dt * inside.mean(), abs=2e-5 * dt)
+        assert load == pytest.approx(2 * dt * (inside & (d > 0) & (d <= wm)).mean(), abs=2e-5 * dt)
 
 
 def test_a_double_hull_collision_absorbs_its_members_energies_and_breaches_both_shells():

@@ -685,7 +685,7 @@ def simulate_case(sa, sb, cp, osc, mem, ss, bw, out, path, ts):
     status, t, n_done = integrate(y, np.zeros(n_state), stages, case, mem, vh, ws, trk, hist, ts)
     status = write_energies(out, y, case, trk, status)
     out[OUT_CRUSHED_VOLUME] = crushed_volume(gg, grid)
-    member_energies(gg, grid, cp, cs, sb, out)
+    member_energies(gg, grid, cp, cs, out)
     write_breach(out, trk, cp)
     write_damage(out, path, trk, hist, cp[CP_DT])
     out[OUT_END_TIME] = t

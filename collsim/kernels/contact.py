@@ -77,16 +77,15 @@ import numba
 
 from ._jit import borrow, jit
 from .complementary import mode_shape
-from .sides import (cell_half_extents, cumulative_pressure, depth_share, has_members, layer_p, layer_pressure, layer_volumes,
-                    mean_pressure,
-                    member_pressure, rupture_begin, rupture_end)
+from .sides import (cell_chord, member_reach, cumulative_pressure, has_members, layer_p, layer_pressure, layer_volumes, mean_pressure,
+                    member_density, nearest_member, rupture_begin, rupture_end)
 from .fronts import (edge_fraction, face_point_table, grid_box, rows_offset, table_deepest, table_footprint,
                      table_heights)
 from .layout import (BOW_TABLE, CD_SKIPPED, CP_COLUMN_SKIP, CS_SKIP_BEND, CS_SKIP_DM, CS_SKIP_DW, CS_SKIP_M, CS_SKIP_N,
-                     CS_SKIP_R, CS_SKIP_TIP, CS_SKIP_W, CS_SKIPPED,
+                     CS_SKIP_R, CS_SKIP_TIP, CS_SKIP_W, CS_SKIPPED, CS_MEMBER_E,
                      GR_DEPTH, GR_SECTION, GR_SKIP, GR_SKIP_R, BT_XREF, CS_BEYOND, CS_DOFF, CS_TABLE, CS_PEN, SH_BOW_SHAPE, N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
                      CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VISITED,
-                     CD_VN, CP_BREACH_OUTER, CP_DT, CP_LAYERS, CP_MEMBER_W, CP_MIDPOINT_CONTACT, CP_MU,
+                     CD_VN, CP_BREACH_OUTER, CP_DT, CP_STR_Q, CP_STR_S, CP_STR_Z, CP_WEB_Q, CP_WEB_S, CP_WEB_X, CP_LAYERS, CP_MEMBER_W, CP_MIDPOINT_CONTACT, CP_MU,
                      CS_LAYER_TMP, CS_LAYER_V0, MAX_LAYERS, CP_SIGMA, CP_SPEED, CP_SPRINGBACK, CS_ACTIVE, CS_ALPHA, CS_CF, CS_CM,
                      CS_COSA, CS_D0, CS_DA, CS_RUPTURED, CS_DEPTH_O, CS_DN, CS_E1, CS_E2, CS_F, CS_FF, CS_FM, CS_M, CS_NA,
                      CS_NCX, CS_H11, CS_H22, CS_IA2, CS_IB2, CS_NE1, CS_NE2, CS_NSUM, CS_OB, CS_Q0, CS_QM, CS_RABT, CS_RHO, CS_RM, CS_T, CS_U0,
@@ -515,7 +514,7 @@ def friction(fr, vreg, m_crush, m_el, smag, vx, vy, vz, vn, inx, iny, inz):
 
 #: what column_traction returns for a column without a loaded element
 NO_ELEMENT = (False, False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, math.inf, -math.inf,
-              math.inf, -math.inf, 0.0, 0.0)
+              math.inf, -math.inf, 0.0, 0.0, 0.0, 0.0)
 
 
 @jit(inline="always")
@@ -575,14 +574,13 @@ def column_element(i, j, fr, bw, cp, table, layered):
 
 
 @jit(inline="always")
-def crushing_coverage(cp, bw, cov, dm, eps, sigma, layered, share_mem):
+def crushing_coverage(cp, bw, cov, dm, eps, sigma, layered, p_mem):
     """The element's crushing coverage as a fraction of σ_c (:func:`traction_parts`): a homogeneous
     side's covered fraction ``cov``; a layered side's mean pressure over the element's depth range
     [dm − ε/2, dm + ε/2] / σ_c, the first layer's share of an element straddling the side plane by
     the curved coverage as the homogeneous side's (mean_pressure spreads the depth linearly), a
-    double hull's webs and stringers added (``share_mem``: the part of the depth range within them,
-    ``sides.depth_share``, times their pressure at the face point, :func:`members_at`, both evaluated
-    once by :func:`element_load`)."""
+    double hull's webs and stringers added (``p_mem``: their crushing pressure on the element,
+    :func:`member_lines`, evaluated once by :func:`element_load`)."""
     if not layered:
         return cov
     p = mean_pressure(cp, bw, int(cp[CP_LAYERS]), dm, eps)
@@ -592,25 +590,69 @@ def crushing_coverage(cp, bw, cov, dm, eps, sigma, layered, share_mem):
         cov_lin = 1.0 if dm > 0.0 else 0.0
     p += layer_p(cp, bw, 0) * (cov - cov_lin)
     if has_members(cp):
-        p += share_mem
+        p += p_mem
     return p / sigma
 
 
 @jit(inline="always")
-def members_at(fr, cp, uc, wc, s, pz):
-    """A double hull's web and stringer pressure [Pa] at the face point of column (u, w), s along it
-    (``pz`` its B-frame height): :func:`collsim.kernels.sides.member_pressure` at its x from midship and
-    height above the keel, with the tents of one crush cell."""
-    (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
-     ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
-     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
-    hx, hz = cell_half_extents(ge1x, ge1z, ge2x, ge2z, du, dw)
-    return member_pressure(cp, gox + uc * ge1x + wc * ge2x + s * gd0x + lcg_b, pz + kg_b, hx, hz)
+def _family_lines(q, x0, sp, x, xu, xw, hu, hw, depth, pu, pw, cuu, cww, wm):
+    """q × Σ over a family of members (the planes at x0 + j·sp of one coordinate of B, the cell's
+    points at x + x_u·Δu + x_w·Δw in it) of the measure of their traces across the cell
+    (:func:`collsim.kernels.sides.cell_chord`): (the part where the element's depth is within 0 … w,
+    the whole trace) [N].  Along a trace the depth is the element's quadratic over the cell (slopes
+    p_u, p_w, curvatures c_uu, c_ww; the twist left out), so that a trace's loaded part ends within
+    the cell where the face leaves the side plane or w."""
+    if not q > 0.0:
+        return 0.0, 0.0
+    j = nearest_member(x, x0, sp)
+    reach = member_reach(xu, xw, hu, hw)
+    load = 0.0
+    line = 0.0
+    for dj in range(-1, 2):
+        r = x0 + (j + dj) * sp - x
+        if not abs(r) <= reach:
+            continue
+        a0, b0, ka, kb, h, inv = cell_chord(r, xu, xw, hu, hw)
+        if h > 0.0:
+            c0 = depth + pu * a0 + pw * b0 + 0.5 * (cuu * a0 * a0 + cww * b0 * b0)
+            b1 = pu * ka + pw * kb + cuu * a0 * ka + cww * b0 * kb
+            a2 = 0.5 * (cuu * ka * ka + cww * kb * kb)
+            load += inv * (covered_length(a2, b1, c0, h) - covered_length(a2, b1, c0 - wm, h))
+            line += 2.0 * h * inv
+    return q * load, q * line
 
 
 @jit(inline="always")
-def element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, edge, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy, Gz,
-                 hyy, hyz, hzz, bw, cp, table, layered):
+def member_lines(fr, cp, uc, wc, s, pz, depth, su, sw, suu, sww):
+    """A double hull's webs and stringers on the element of column (u, w), its face point s along it
+    at ``depth`` (``pz`` its B-frame height; s_u, s_w, s_uu, s_ww the face's slopes and curvatures
+    along the column): (their crushing pressure — q × the part of their traces across the cell within
+    the depths 0 … w, :func:`_family_lines` — and their springback pressure — q × their whole traces),
+    both per the cell's section [Pa], and the webs' and the stringers' q × loaded measure [N] apart.
+    The traces are those of the planes x = x_k, z = z_k of B on the face over the cell, whose points
+    move by (e1 + s_u·d0)·Δu + (e2 + s_w·d0)·Δw: the part of the planes the face sweeps as it
+    advances along the column."""
+    (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
+     ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
+    pu = ne1 + cosa * su
+    pw = ne2 + cosa * sw
+    cuu = cosa * suu
+    cww = cosa * sww
+    hu = 0.5 * du
+    hw = 0.5 * dw
+    wm = cp[CP_MEMBER_W]
+    x = gox + uc * ge1x + wc * ge2x + s * gd0x + lcg_b
+    lw, tw = _family_lines(cp[CP_WEB_Q], cp[CP_WEB_X], cp[CP_WEB_S], x, ge1x + su * gd0x, ge2x + sw * gd0x, hu, hw,
+                           depth, pu, pw, cuu, cww, wm)
+    ls, ts = _family_lines(cp[CP_STR_Q], cp[CP_STR_Z], cp[CP_STR_S], pz + kg_b, ge1z + su * gd0z, ge2z + sw * gd0z, hu,
+                           hw, depth, pu, pw, cuu, cww, wm)
+    return (lw + ls) / (du * dw), (tw + ts) / (du * dw), lw, ls
+
+
+@jit(inline="always")
+def element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, ec, edge, s, sq, qx, qy, qzr, pz, su, sw, suu, sww, Gy,
+                 Gz, hyy, hyz, hzz, bw, cp, table, layered):
     """Tractions on a covered element whose column was crushed to ``dold`` before (an element deep in
     its crater, neither at the front nor within the springback, has none: returned before any of the
     work below).  Returns (loaded, crushing with damage, N·|S| share, the face point q (3), the
@@ -625,13 +667,18 @@ def element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, edge, s, sq, qx, qy,
         return NO_ELEMENT
     uc = u0 + (i + 0.5) * du                          # the column's centre in the grid
     wc = w0 + (j + 0.5) * dw
-    mem = 0.0                                         # the members' pressure, evaluated once
-    share = 0.0                                       # the part of the element's depth range within them
-    if layered and has_members(cp):
-        share = depth_share(dm, eps, cp[CP_MEMBER_W])
-        if 0.0 < dold <= cp[CP_MEMBER_W] or share > 0.0:
-            mem = members_at(fr, cp, uc, wc, s, pz)
-    cov_load = crushing_coverage(cp, bw, cov, dm, eps, sigma, layered, share * mem)
+    mem_load = 0.0                                    # the members' crushing and springback pressures
+    mem = 0.0
+    web = stringer = 0.0                              # their crushing work over the column's advance
+    wm = cp[CP_MEMBER_W]
+    reach = 0.5 * eps + ec                            # the cell's depth lies within depth ± reach
+    if layered and has_members(cp) and (0.0 < dold <= wm or (depth - reach < wm and depth + reach > 0.0)):
+        mem_load, mem, lw, ls = member_lines(fr, cp, uc, wc, s, pz, depth, su, sw, suu, sww)
+        if depth > dold:                              # the column advances: by depth − dold along its normal
+            adv_n = (depth - dold if dold > 0.5 * VIRGIN else max(depth, 0.0)) / cosa
+            web = lw * adv_n
+            stringer = ls * adv_n
+    cov_load = crushing_coverage(cp, bw, cov, dm, eps, sigma, layered, mem_load)
     if table and edge < 1.0:
         cov *= edge
         cov_load *= edge
@@ -672,11 +719,12 @@ def element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, edge, s, sq, qx, qy,
                                             pz + kg_b, ge1x + su * gd0x, ge2x + sw * gd0x, ge1z + su * gd0z,
                                             ge2z + sw * gd0z)
     return (True, damaged, pres * smag, qx, qy, qz, -pres * area + ftx, -pres * Gy * area + fty,
-            -pres * Gz * area + ftz, ftx, fty, ftz, -pc, -pc * Gy, -pc * Gz, xlo, xhi, zlo, zhi, m_crush, pz + kg_b)
+            -pres * Gz * area + ftz, ftx, fty, ftz, -pc, -pc * Gy, -pc * Gz, xlo, xhi, zlo, zhi, m_crush, pz + kg_b,
+            web, stringer)
 
 
 #: what lid_load returns when no lid crushes
-NO_LID = (False, 0.0, 0.0, 0.0, 0.0, math.inf, -math.inf, math.inf, -math.inf)
+NO_LID = (False, 0.0, 0.0, 0.0, 0.0, math.inf, -math.inf, math.inf, -math.inf, 0.0, 0.0)
 
 
 @jit(inline="always")
@@ -694,7 +742,8 @@ def lid_load(i, j, fr, depth, sw, dz_lo, dz_hi, s, qx, qy, qzr, pz, bw, cp, laye
     work over a rise Δz·Δe is P × the section Δe·Δu·Δw/cos α it crushes, the volume the crush
     history records.  Applied at the middle of the column's crushed length; no friction (a choice,
     docs/model.md).  Returns (crushing, the point (3), the force along z_A, the extents x_lo,
-    x_hi, z_lo, z_hi (B frame) of the section it crushes)."""
+    x_hi, z_lo, z_hi (B frame) of the section it crushes, and the webs' and the stringers' work per
+    unit of the section's part it gains [J]: their share of P × Δu·Δw/cos α)."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
      gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
@@ -717,10 +766,15 @@ def lid_load(i, j, fr, depth, sw, dz_lo, dz_hi, s, qx, qy, qzr, pz, bw, cp, laye
         depth = max(depth + z_lid * (ne2 + cosa * sw) / rate, 0.0)
     uc = u0 + (i + 0.5) * du
     wc = w0 + (j + 0.5) * dw
+    web = stringer = 0.0
     if layered:
         p_cum = cumulative_pressure(cp, bw, int(cp[CP_LAYERS]), depth)
         if has_members(cp):
-            p_cum += members_at(fr, cp, uc, wc, s, pz) * min(depth, cp[CP_MEMBER_W])
+            web, stringer = member_density(cp, gox + uc * ge1x + wc * ge2x + s * gd0x + lcg_b, pz + kg_b, ge1x, ge2x,
+                                           ge1z, ge2z, 0.5 * du, 0.5 * dw)
+            web *= min(depth, cp[CP_MEMBER_W])
+            stringer *= min(depth, cp[CP_MEMBER_W])
+            p_cum += web + stringer
     else:
         p_cum = sigma * depth
     half = 0.5 * depth / cosa
@@ -729,7 +783,7 @@ def lid_load(i, j, fr, depth, sw, dz_lo, dz_hi, s, qx, qy, qzr, pz, bw, cp, laye
     hx = 0.5 * (abs(ge1x) * du + abs(ge2x) * dw) + abs(gd0x) * half
     zl = pz + kg_b + z_lid
     return (True, qx - half * da0, qy - half * da1, qz - half * da2, -n * N, px - hx, px + hx,
-            min(zl, pz + kg_b), max(zl, pz + kg_b))
+            min(zl, pz + kg_b), max(zl, pz + kg_b), web * du * dw / cosa, stringer * du * dw / cosa)
 
 
 @jit(inline="always")
@@ -868,6 +922,14 @@ def _accumulate(Fx, Fy, Fz, Mx, My, Mz, qx, qy, qz, fx, fy, fz):
             Mz + (qx * fy - qy * fx))
 
 
+@jit(inline="always")
+def _add_member_work(cs, add, web, stringer):
+    """With ``add``, the webs' and the stringers' work of an element or a lid added to CS_MEMBER_E."""
+    if add:
+        cs[CS_MEMBER_E] += web
+        cs[CS_MEMBER_E + 1] += stringer
+
+
 @jit
 def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, cp, table, layered):
     """Σ over the columns of the footprint: forces and their moments about A's COG (total, friction,
@@ -909,18 +971,21 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, cp, tabl
             if cov <= 0.0:
                 continue
             if table and edge < 1.0 and edge > fold:      # a lid (deck, lowest line) into the section
-                lid, qx_, qy_, qz_, fz, xlo, xhi, zlo, zhi = lid_load(i, j, fr, depth, sw, dz_lo, dz_hi, s, qx,
-                                                                         qy, qzr, pz, bw, cp, layered)
+                lid, qx_, qy_, qz_, fz, xlo, xhi, zlo, zhi, web, stringer = lid_load(
+                    i, j, fr, depth, sw, dz_lo, dz_hi, s, qx, qy, qzr, pz, bw, cp, layered)
                 if lid:                           # not in nsum: the friction's and the end's normal force
+                    _add_member_work(cs, update and layered, web * (edge - fold), stringer * (edge - fold))
                     cFx, cFy, cFz, cMx, cMy, cMz = _accumulate(cFx, cFy, cFz, cMx, cMy, cMz, qx_, qy_, qz_, 0.0,
                                                                0.0, fz)
                     Fx, Fy, Fz, Mx, My, Mz = _accumulate(Fx, Fy, Fz, Mx, My, Mz, qx_, qy_, qz_, 0.0, 0.0, fz)
                     xmin, xmax, zmin, zmax = _widen(xmin, xmax, zmin, zmax, xlo, xhi, zlo, zhi)
             (loaded, damaged, dn, qx, qy, qz, fx, fy, fz, ftx, fty, ftz, cfx, cfy, cfz, xlo, xhi, zlo, zhi,
-             m_crush, pzk) = element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, edge, s, sq, qx, qy, qzr, pz, su,
-                                          sw, suu, sww, Gy, Gz, hyy, hyz, hzz, bw, cp, table, layered)
+             m_crush, pzk, web, stringer) = element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, ec, edge, s, sq, qx,
+                                                         qy, qzr, pz, su, sw, suu, sww, Gy, Gz, hyy, hyz, hzz, bw, cp,
+                                                         table, layered)
             if not loaded:
                 continue
+            _add_member_work(cs, update and layered, web, stringer)
             nsum += dn
             if m_crush > 0.0:
                 cFx, cFy, cFz, cMx, cMy, cMz = _accumulate(cFx, cFy, cFz, cMx, cMy, cMz, qx, qy, qz, cfx, cfy, cfz)

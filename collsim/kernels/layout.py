@@ -326,6 +326,8 @@ CS_SKIP_R = _s.take(9)      # R_BA at the last update (row-major)
 CS_SKIP_N = _s.take()       # updates so far
 CS_SKIP_BEND = _s.take()    # the girder's deflection at the contact at the last update [m]
 CS_SKIPPED = _s.take()      # columns passed over in this evaluation
+CS_MEMBER_E = _s.take(2)    # a double hull's webs', stringers' crushing work so far [J]: Σ over the updates of q × the
+                            #  measure of their loaded traces across each advancing column × its advance (contact.member_lines)
 N_CS = _s.n
 CS_TABLE = N_CS             # table bows: the bow's block of the bow table (BT_*) follows, copied per case
 

@@ -16,20 +16,21 @@ to.  A layer belongs to a plating (CP_LAYER_PLATING: the outer shell 0, the inne
 penetration reaches the plating's breach depth, all its layers crush at their residual pressure
 (blended within the step that crosses the depth: ``rupture_begin``).
 
-A double hull adds its web frames and stringers where they are: a web frame at x_k crushes with the
-line force q_w [N/m] along its cut through the bow, between the shells (depths 0 … w); in the
-integrator that is the pressure q_w·T(x − x_k)/(2h_x) on the elements whose face point lies within
-2h_x of it (T the unit tent, h_x the half extent of a crush cell along B's x, so that the columns
-share q_w exactly), and the same for the stringers along z (``member_pressure``).
+A double hull adds its web frames and stringers where they are: a web frame, the plane x = x_k of
+B, crushes with the line force q_w [N/m] along its cut through the bow, between the shells (depths
+0 … w).  In the integrator each element carries the part of that cut within its own cell: the chord
+of the plane's trace across the cell (``cell_chord``), where the element's depth, taken as its
+quadratic over the cell, lies within 0 … w — a pressure q_w × that chord's measure / the cell's
+section, so that the cells a plane crosses share q_w × its cut's length, the cut ending within a
+cell where the depth does.  The same for the stringers, the planes z = z_k (``member_density``).
 """
 import math
 
 from ._jit import jit
 from .layout import (GR_DEPTH, GR_SECTION, CP_BREACH_INNER, CP_BREACH_OUTER, CP_DT, CP_LAYER_END, CP_LAYER_MEMBER, CP_LAYER_P,
-                     CP_LAYER_PLATING, CP_LAYER_RESIDUAL, CP_LAYERS, CP_MEMBER_W, CP_SIGMA, CP_STR_Q, CP_STR_S,
+                     CP_LAYER_PLATING, CP_LAYER_RESIDUAL, CP_LAYERS, CP_SIGMA, CP_STR_Q, CP_STR_S,
                      CP_STR_Z, CP_WEB_Q, CP_WEB_S, CP_WEB_X, CS_LAYER_H1, CS_LAYER_H2, CS_LAYER_V, CS_LAYER_V0,
-                     CS_RUPT_N, CS_RUPTURED, GG_D0, GG_DU, GG_DW, GG_E1, GG_E2, GG_N, GG_NU, GG_NW, GG_O, GG_PLANE,
-                     GG_U0, GG_W0, N_MEMBERS, OUT_CRUSHED_VOLUME, OUT_MEMBER_E, OUT_PLATING_V, SH_KG, SH_LCG)
+                     CS_MEMBER_E, CS_RUPT_N, CS_RUPTURED, GG_D0, GG_DU, GG_DW, GG_N, N_MEMBERS, OUT_CRUSHED_VOLUME, OUT_MEMBER_E, OUT_PLATING_V)
 
 #: member type of a homogeneous side's energy (the last of MEMBER_TYPES, "other"); of the web frames
 #: and the stringers of a double hull
@@ -99,47 +100,83 @@ def cumulative_pressure(cp, cs, n, d):
     return acc
 
 
+#: a member's trace nearly parallel to a cell's side crosses the cell over a ramp of this fraction of
+#: the cell's width in its offset: a trace on the boundary of two cells counts half in each, and the
+#: chord stays continuous in the offset
+CHORD_RAMP = 1e-9
+
+
 @jit(inline="always")
-def _tent_sum(x, x0, s, h):
-    """Σ over the members at x0 + j·s of the unit tent max(0, 1 − |x − x_j|/(2h)) / (2h) [1/m]."""
-    j = math.floor((x - x0) / s + 0.5)
+def cell_chord(r, xu, xw, hu, hw):
+    """The chord of the line x_u·Δu + x_w·Δw = r across the cell |Δu| ≤ h_u, |Δw| ≤ h_w: returns
+    (Δu₀, Δw₀, k_u, k_w, h, 1/|g|), its points (Δu₀ + k_u·τ, Δw₀ + k_w·τ) for |τ| ≤ h (h = 0: the
+    line misses the cell), parametrized by the cell coordinate whose coefficient is the smaller, g
+    the other coefficient — so that ∫∫_cell δ(x_u·Δu + x_w·Δw − r)·f dΔu dΔw = (1/|g|)·∫_{−h}^{h} f dτ."""
+    along_w = abs(xu) >= abs(xw)                  # the line is parametrized by Δw
+    g, a, hg, ha = (xu, xw, hu, hw) if along_w else (xw, xu, hw, hu)
+    if g == 0.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    if abs(a) < CHORD_RAMP * abs(g) * hg / ha:
+        a = CHORD_RAMP * abs(g) * hg / ha
+    t1 = (r - abs(g) * hg) / a                    # |r − a·t| ≤ |g|·h_g: the line within the cell's other extent
+    t2 = (r + abs(g) * hg) / a
+    lo = max(-ha, min(t1, t2))
+    hi = min(ha, max(t1, t2))
+    if not hi > lo:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    tm = 0.5 * (lo + hi)
+    am = (r - a * tm) / g
+    if along_w:
+        return am, tm, -a / g, 1.0, 0.5 * (hi - lo), 1.0 / abs(g)
+    return tm, am, 1.0, -a / g, 0.5 * (hi - lo), 1.0 / abs(g)
+
+
+@jit(inline="always")
+def nearest_member(x, x0, s):
+    """Index j of the member of the family at x0 + j·s nearest to x."""
+    return math.floor((x - x0) / s + 0.5)
+
+
+@jit(inline="always")
+def member_reach(xu, xw, hu, hw):
+    """How far from a cell's centre, in the coordinate x = x_u·Δu + x_w·Δw, a member's plane can lie and
+    still cross the cell (with :func:`cell_chord`'s ramp: a plane on the boundary of two cells, give
+    or take the round-off of their centres, is in both)."""
+    return (abs(xu) * hu + abs(xw) * hw) * (1.0 + 4.0 * CHORD_RAMP)
+
+
+@jit(inline="always")
+def _family_measure(q, x0, s, x, xu, xw, hu, hw):
+    """q × Σ over the members at x0 + j·s of the measure of their traces across the cell [N]
+    (:func:`cell_chord`; the cell centred at x, its points at x + x_u·Δu + x_w·Δw)."""
+    if not q > 0.0:
+        return 0.0
+    j = nearest_member(x, x0, s)
+    reach = member_reach(xu, xw, hu, hw)
     acc = 0.0
     for dj in range(-1, 2):
-        t = 1.0 - abs(x - (x0 + (j + dj) * s)) / (2.0 * h)
-        if t > 0.0:
-            acc += t
-    return acc / (2.0 * h)
+        r = x0 + (j + dj) * s - x
+        if abs(r) <= reach:
+            h, inv = cell_chord(r, xu, xw, hu, hw)[4:]
+            acc += 2.0 * h * inv
+    return q * acc
+
+
+@jit(inline="always")
+def member_density(cp, x, z, xu, xw, zu, zw, hu, hw):
+    """A double hull's webs and stringers smeared over a cell [Pa], (webs, stringers): q × the measure
+    of their traces across it (:func:`cell_chord`) / its section 4·h_u·h_w — the cell centred at x from
+    midship, z above the keel, its points at x + x_u·Δu + x_w·Δw, z + z_u·Δu + z_w·Δw; the caller
+    weighs them by the depth range it crushes."""
+    a = 0.25 / (hu * hw)
+    return (a * _family_measure(cp[CP_WEB_Q], cp[CP_WEB_X], cp[CP_WEB_S], x, xu, xw, hu, hw),
+            a * _family_measure(cp[CP_STR_Q], cp[CP_STR_Z], cp[CP_STR_S], z, zu, zw, hu, hw))
 
 
 @jit(inline="always")
 def has_members(cp):
     """True for a double hull's side: web frames or stringers resist where they are."""
     return cp[CP_WEB_Q] > 0.0 or cp[CP_STR_Q] > 0.0
-
-
-@jit(inline="always")
-def cell_half_extents(e1x, e1z, e2x, e2z, du, dw):
-    """Half extents (h_x, h_z) along B's x and z of a crush cell (grid vectors e1, e2 in B's frame,
-    sizes Δu, Δw): the members' tents are 2h wide, so that the columns share a member's force."""
-    return 0.5 * (abs(e1x) * du + abs(e2x) * dw), 0.5 * (abs(e1z) * du + abs(e2z) * dw)
-
-
-@jit(inline="always")
-def member_pressure(cp, x, z, hx, hz):
-    """The pressure of a double hull's webs and stringers at a face point x from midship, z above the
-    keel [Pa] (within the depth range 0 … w; the caller weighs it by the element's share of it)."""
-    return (cp[CP_WEB_Q] * _tent_sum(x, cp[CP_WEB_X], cp[CP_WEB_S], hx)
-            + cp[CP_STR_Q] * _tent_sum(z, cp[CP_STR_Z], cp[CP_STR_S], hz))
-
-
-@jit(inline="always")
-def depth_share(d, eps, w):
-    """Part of the element's depth range [d − ε/2, d + ε/2] within 0 … w."""
-    if not eps > 0.0:
-        return 1.0 if 0.0 < d <= w else 0.0
-    lo = max(d - 0.5 * eps, 0.0)
-    hi = min(d + 0.5 * eps, w)
-    return max(hi - lo, 0.0) / eps
 
 
 @jit
@@ -251,11 +288,12 @@ def rupture_end(cp, gg, grid, cs, r_before0, r_before1, midpoint, vol):
 
 
 @jit
-def member_energies(gg, grid, cp, cs, sb, out):
+def member_energies(gg, grid, cp, cs, out):
     """Σ over the layers of each member type of pressure × crushed volume [J] into OUT_MEMBER_E — a
     layer whose plating ruptured counts the volume crushed before the rupture (CS_LAYER_V) at its
     pressure and the rest at its residual pressure — and a double hull's webs and stringers: their
-    line force × the area of their cut crushed (:func:`member_cut_areas`).  A homogeneous side's
+    crushing work, summed by the contact as q × their loaded traces × each column's advance
+    (CS_MEMBER_E, ``contact.member_lines``).  A homogeneous side's
     σ_c × crushed volume (OUT_CRUSHED_VOLUME, written before) is all "other"."""
     n = int(cp[CP_LAYERS])
     for m in range(N_MEMBERS):
@@ -278,43 +316,5 @@ def member_energies(gg, grid, cp, cs, sb, out):
             e = cp[CP_LAYER_P + k] * v0 + cp[CP_LAYER_RESIDUAL + k] * (vol[k] - v0)
         out[OUT_MEMBER_E + m] += e
     if has_members(cp):
-        web, stringer = member_cut_areas(gg, grid, cp, sb)
-        out[OUT_MEMBER_E + WEB_MEMBER] += web
-        out[OUT_MEMBER_E + STRINGER_MEMBER] += stringer
-
-
-@jit
-def member_cut_areas(gg, grid, cp, sb):
-    """The work of a double hull's webs and stringers [J]: Σ over the columns of ∫ member_pressure
-    along the column's crushed part within the depths 0 … w (the column's face point moves along it:
-    Simpson's rule on its x and z) × the column's section / cos — the same tents the integrator
-    used, so that the sum is q × the crushed area of each member's cut (× the crushed part of the
-    column's section, ``grid[i, j, GR_SECTION]``)."""
-    du, dw = gg[GG_DU], gg[GG_DW]
-    nx, ny, nz = gg[GG_N], gg[GG_N + 1], gg[GG_N + 2]
-    cosa = abs(nx * gg[GG_D0] + ny * gg[GG_D0 + 1] + nz * gg[GG_D0 + 2])
-    hx, hz = cell_half_extents(gg[GG_E1], gg[GG_E1 + 2], gg[GG_E2], gg[GG_E2 + 2], du, dw)
-    w = cp[CP_MEMBER_W]
-    depth_o = nx * gg[GG_O] + ny * gg[GG_O + 1] + nz * gg[GG_O + 2] + gg[GG_PLANE]
-    web = 0.0
-    stringer = 0.0
-    for i in range(int(gg[GG_NU])):
-        for j in range(int(gg[GG_NW])):
-            top = min(grid[i, j, GR_DEPTH], w)
-            if top <= 0.0:
-                continue
-            f = grid[i, j, GR_SECTION]
-            uc = gg[GG_U0] + (i + 0.5) * du
-            wc = gg[GG_W0] + (j + 0.5) * dw
-            d_c = depth_o + uc * (nx * gg[GG_E1] + ny * gg[GG_E1 + 1] + nz * gg[GG_E1 + 2]) + wc * (
-                nx * gg[GG_E2] + ny * gg[GG_E2 + 1] + nz * gg[GG_E2 + 2])
-            for q in range(17):                    # Simpson over the depths 0 … top along the column
-                dd = top * q / 16.0
-                s = (dd - d_c) / (nx * gg[GG_D0] + ny * gg[GG_D0 + 1] + nz * gg[GG_D0 + 2])
-                x = gg[GG_O] + uc * gg[GG_E1] + wc * gg[GG_E2] + s * gg[GG_D0] + sb[SH_LCG]
-                z = gg[GG_O + 2] + uc * gg[GG_E1 + 2] + wc * gg[GG_E2 + 2] + s * gg[GG_D0 + 2] + sb[SH_KG]
-                wq = (1.0 if q in (0, 16) else (4.0 if q % 2 == 1 else 2.0)) * f * top / 48.0
-                web += wq * cp[CP_WEB_Q] * _tent_sum(x, cp[CP_WEB_X], cp[CP_WEB_S], hx)
-                stringer += wq * cp[CP_STR_Q] * _tent_sum(z, cp[CP_STR_Z], cp[CP_STR_S], hz)
-    scale = du * dw / cosa
-    return web * scale, stringer * scale
+        out[OUT_MEMBER_E + WEB_MEMBER] += cs[CS_MEMBER_E]
+        out[OUT_MEMBER_E + STRINGER_MEMBER] += cs[CS_MEMBER_E + 1]
