@@ -393,9 +393,9 @@ def test_member_traces_across_the_cells_add_up_to_the_line_and_load_where_the_de
     (its plane's line x_u·Δu + x_w·Δw = r, ∫∫ δ(x_u·Δu + x_w·Δw − r) over each) add up to the line's
     length across the grid / |g|, for lines at random orientations and offsets, one parallel to the
     cells' sides, one across them and one on the boundary of two cells (half in each); and
-    ``contact._family_lines`` loads the part of a trace where the element's quadratic depth is within
+    ``sides.family_lines`` loads the part of a trace where the element's quadratic depth is within
     0 … w, against sampling the trace."""
-    from collsim.kernels.contact import _family_lines
+    from collsim.kernels.sides import family_lines
     from collsim.kernels.sides import cell_chord, member_reach
     rng = np.random.default_rng(3)
     hu, hw, n = 0.04, 0.03, 12
@@ -418,7 +418,7 @@ def test_member_traces_across_the_cells_add_up_to_the_line_and_load_where_the_de
         r = rng.uniform(-1.0, 1.0) * (abs(xu) * hu + abs(xw) * hw)
         depth, pu, pw, wm = rng.uniform(-0.05, 0.1), *rng.normal(size=2), 0.06
         cuu, cww = rng.normal(size=2) * 20
-        load, line = _family_lines(1.0, r, 1e6, 0.0, xu, xw, hu, hw, depth, pu, pw, cuu, cww, wm)
+        load, line = family_lines(1.0, r, 1e6, 0.0, xu, xw, hu, hw, depth, pu, pw, cuu, cww, wm)
         t = np.linspace(-1.0, 1.0, 400_001)
         if abs(xu) >= abs(xw):
             w = t * hw

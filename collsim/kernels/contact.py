@@ -77,8 +77,8 @@ import numba
 
 from ._jit import borrow, jit
 from .complementary import mode_shape
-from .sides import (cell_chord, member_reach, cumulative_pressure, has_members, layer_p, layer_pressure, layer_volumes, mean_pressure,
-                    member_density, nearest_member, rupture_begin, rupture_end)
+from .sides import (covered_length, family_lines, cumulative_pressure, has_members, layer_p, layer_pressure, layer_volumes, mean_pressure,
+                    member_density, rupture_begin, rupture_end)
 from .fronts import (edge_fraction, face_point_table, grid_box, rows_offset, table_deepest, table_footprint,
                      table_heights)
 from .layout import (BOW_TABLE, CD_SKIPPED, CP_COLUMN_SKIP, CS_SKIP_BEND, CS_SKIP_DM, CS_SKIP_DW, CS_SKIP_M, CS_SKIP_N,
@@ -356,30 +356,6 @@ COVERAGE_ROWS = 6
 
 
 @jit(inline="always")
-def covered_length(a2, b1, c0, h):
-    """Length of {x ∈ [−h, h] : a2·x² + b1·x + c0 > 0}."""
-    if a2 == 0.0:
-        if b1 == 0.0:
-            return 2.0 * h if c0 > 0.0 else 0.0
-        r = -c0 / b1
-        if b1 > 0.0:
-            return min(max(h - r, 0.0), 2.0 * h)
-        return min(max(r + h, 0.0), 2.0 * h)
-    disc = b1 * b1 - 4.0 * a2 * c0
-    if disc <= 0.0:
-        return 2.0 * h if a2 > 0.0 else 0.0
-    q = -0.5 * (b1 + math.copysign(math.sqrt(disc), b1))
-    if q == 0.0:                                     # b1 = 0 = c0: a double root at 0
-        return 2.0 * h if a2 > 0.0 else 0.0
-    r1 = q / a2
-    r2 = c0 / q
-    if r1 > r2:
-        r1, r2 = r2, r1
-    inside = max(0.0, min(r2, h) - max(r1, -h))
-    return inside if a2 < 0.0 else 2.0 * h - inside
-
-
-@jit(inline="always")
 def curved_coverage(depth, pu, pw, cuu, cuw, cww, du, dw):
     """Fraction of a cell below the side plane, the face's depth over the cell taken as its quadratic
     depth + p·x + ½ xᵀC x (x from the cell's centre): exact along the direction in which the depth
@@ -589,45 +565,16 @@ def crushing_coverage(cp, bw, cov, dm, eps, sigma, layered, p_mem):
     else:
         cov_lin = 1.0 if dm > 0.0 else 0.0
     p += layer_p(cp, bw, 0) * (cov - cov_lin)
-    if has_members(cp):
-        p += p_mem
+    p += p_mem                                        # 0 on a side without members
     return p / sigma
 
 
 @jit(inline="always")
-def _family_lines(q, x0, sp, x, xu, xw, hu, hw, depth, pu, pw, cuu, cww, wm):
-    """q × Σ over a family of members (the planes at x0 + j·sp of one coordinate of B, the cell's
-    points at x + x_u·Δu + x_w·Δw in it) of the measure of their traces across the cell
-    (:func:`collsim.kernels.sides.cell_chord`): (the part where the element's depth is within 0 … w,
-    the whole trace) [N].  Along a trace the depth is the element's quadratic over the cell (slopes
-    p_u, p_w, curvatures c_uu, c_ww; the twist left out), so that a trace's loaded part ends within
-    the cell where the face leaves the side plane or w."""
-    if not q > 0.0:
-        return 0.0, 0.0
-    j = nearest_member(x, x0, sp)
-    reach = member_reach(xu, xw, hu, hw)
-    load = 0.0
-    line = 0.0
-    for dj in range(-1, 2):
-        r = x0 + (j + dj) * sp - x
-        if not abs(r) <= reach:
-            continue
-        a0, b0, ka, kb, h, inv = cell_chord(r, xu, xw, hu, hw)
-        if h > 0.0:
-            c0 = depth + pu * a0 + pw * b0 + 0.5 * (cuu * a0 * a0 + cww * b0 * b0)
-            b1 = pu * ka + pw * kb + cuu * a0 * ka + cww * b0 * kb
-            a2 = 0.5 * (cuu * ka * ka + cww * kb * kb)
-            load += inv * (covered_length(a2, b1, c0, h) - covered_length(a2, b1, c0 - wm, h))
-            line += 2.0 * h * inv
-    return q * load, q * line
-
-
-@jit(inline="always")
-def member_lines(fr, cp, uc, wc, s, pz, depth, su, sw, suu, sww):
+def member_lines(fr, cp, wm, uc, wc, s, pz, depth, su, sw, suu, sww):
     """A double hull's webs and stringers on the element of column (u, w), its face point s along it
     at ``depth`` (``pz`` its B-frame height; s_u, s_w, s_uu, s_ww the face's slopes and curvatures
     along the column): (their crushing pressure — q × the part of their traces across the cell within
-    the depths 0 … w, :func:`_family_lines` — and their springback pressure — q × their whole traces),
+    the depths 0 … w, :func:`collsim.kernels.sides.family_lines` — and their springback pressure — q × their whole traces),
     both per the cell's section [Pa], and the webs' and the stringers' q × loaded measure [N] apart.
     The traces are those of the planes x = x_k, z = z_k of B on the face over the cell, whose points
     move by (e1 + s_u·d0)·Δu + (e2 + s_w·d0)·Δw: the part of the planes the face sweeps as it
@@ -641,12 +588,11 @@ def member_lines(fr, cp, uc, wc, s, pz, depth, su, sw, suu, sww):
     cww = cosa * sww
     hu = 0.5 * du
     hw = 0.5 * dw
-    wm = cp[CP_MEMBER_W]
     x = gox + uc * ge1x + wc * ge2x + s * gd0x + lcg_b
-    lw, tw = _family_lines(cp[CP_WEB_Q], cp[CP_WEB_X], cp[CP_WEB_S], x, ge1x + su * gd0x, ge2x + sw * gd0x, hu, hw,
-                           depth, pu, pw, cuu, cww, wm)
-    ls, ts = _family_lines(cp[CP_STR_Q], cp[CP_STR_Z], cp[CP_STR_S], pz + kg_b, ge1z + su * gd0z, ge2z + sw * gd0z, hu,
-                           hw, depth, pu, pw, cuu, cww, wm)
+    lw, tw = family_lines(cp[CP_WEB_Q], cp[CP_WEB_X], cp[CP_WEB_S], x, ge1x + su * gd0x, ge2x + sw * gd0x, hu, hw,
+                          depth, pu, pw, cuu, cww, wm)
+    ls, ts = family_lines(cp[CP_STR_Q], cp[CP_STR_Z], cp[CP_STR_S], pz + kg_b, ge1z + su * gd0z, ge2z + sw * gd0z, hu,
+                          hw, depth, pu, pw, cuu, cww, wm)
     return (lw + ls) / (du * dw), (tw + ts) / (du * dw), lw, ls
 
 
@@ -673,7 +619,7 @@ def element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, ec, edge, s, sq, qx,
     wm = cp[CP_MEMBER_W]
     reach = 0.5 * eps + ec                            # the cell's depth lies within depth ± reach
     if layered and has_members(cp) and (0.0 < dold <= wm or (depth - reach < wm and depth + reach > 0.0)):
-        mem_load, mem, lw, ls = member_lines(fr, cp, uc, wc, s, pz, depth, su, sw, suu, sww)
+        mem_load, mem, lw, ls = member_lines(fr, cp, wm, uc, wc, s, pz, depth, su, sw, suu, sww)
         if depth > dold:                              # the column advances: by depth − dold along its normal
             adv_n = (depth - dold if dold > 0.5 * VIRGIN else max(depth, 0.0)) / cosa
             web = lw * adv_n
@@ -697,7 +643,7 @@ def element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, ec, edge, s, sq, qx,
     el = 1.0
     if layered:
         p_el = layer_pressure(cp, bw, int(cp[CP_LAYERS]), dold)
-        if has_members(cp) and 0.0 < dold <= cp[CP_MEMBER_W]:
+        if has_members(cp) and 0.0 < dold <= wm:
             p_el += mem
         el = p_el / sigma
     m_crush, m_el = traction_parts(cov, cov_load, el, adv, front, elastic)
@@ -923,9 +869,10 @@ def _accumulate(Fx, Fy, Fz, Mx, My, Mz, qx, qy, qz, fx, fy, fz):
 
 
 @jit(inline="always")
-def _add_member_work(cs, add, web, stringer):
-    """With ``add``, the webs' and the stringers' work of an element or a lid added to CS_MEMBER_E."""
-    if add:
+def _add_member_work(cs, cp, add, web, stringer):
+    """With ``add`` on a side with webs or stringers, their work of an element or a lid added to
+    CS_MEMBER_E."""
+    if add and has_members(cp):
         cs[CS_MEMBER_E] += web
         cs[CS_MEMBER_E + 1] += stringer
 
@@ -974,7 +921,7 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, cp, tabl
                 lid, qx_, qy_, qz_, fz, xlo, xhi, zlo, zhi, web, stringer = lid_load(
                     i, j, fr, depth, sw, dz_lo, dz_hi, s, qx, qy, qzr, pz, bw, cp, layered)
                 if lid:                           # not in nsum: the friction's and the end's normal force
-                    _add_member_work(cs, update and layered, web * (edge - fold), stringer * (edge - fold))
+                    _add_member_work(cs, cp, update and layered, web * (edge - fold), stringer * (edge - fold))
                     cFx, cFy, cFz, cMx, cMy, cMz = _accumulate(cFx, cFy, cFz, cMx, cMy, cMz, qx_, qy_, qz_, 0.0,
                                                                0.0, fz)
                     Fx, Fy, Fz, Mx, My, Mz = _accumulate(Fx, Fy, Fz, Mx, My, Mz, qx_, qy_, qz_, 0.0, 0.0, fz)
@@ -985,7 +932,7 @@ def integrate_footprint(i0, i1, j0, j1, grid, update, vreg, fr, bw, cs, cp, tabl
                                                          table, layered)
             if not loaded:
                 continue
-            _add_member_work(cs, update and layered, web, stringer)
+            _add_member_work(cs, cp, update and layered, web, stringer)
             nsum += dn
             if m_crush > 0.0:
                 cFx, cFy, cFz, cMx, cMy, cMz = _accumulate(cFx, cFy, cFz, cMx, cMy, cMz, qx, qy, qz, cfx, cfy, cfz)

@@ -22,7 +22,7 @@ B, crushes with the line force q_w [N/m] along its cut through the bow, between 
 of the plane's trace across the cell (``cell_chord``), where the element's depth, taken as its
 quadratic over the cell, lies within 0 … w — a pressure q_w × that chord's measure / the cell's
 section, so that the cells a plane crosses share q_w × its cut's length, the cut ending within a
-cell where the depth does.  The same for the stringers, the planes z = z_k (``member_density``).
+cell where the depth does (``family_lines``).  The same for the stringers, the planes z = z_k.
 """
 import math
 
@@ -146,31 +146,69 @@ def member_reach(xu, xw, hu, hw):
 
 
 @jit(inline="always")
-def _family_measure(q, x0, s, x, xu, xw, hu, hw):
-    """q × Σ over the members at x0 + j·s of the measure of their traces across the cell [N]
-    (:func:`cell_chord`; the cell centred at x, its points at x + x_u·Δu + x_w·Δw)."""
+def covered_length(a2, b1, c0, h):
+    """Length of {x ∈ [−h, h] : a2·x² + b1·x + c0 > 0}."""
+    if a2 == 0.0:
+        if b1 == 0.0:
+            return 2.0 * h if c0 > 0.0 else 0.0
+        r = -c0 / b1
+        if b1 > 0.0:
+            return min(max(h - r, 0.0), 2.0 * h)
+        return min(max(r + h, 0.0), 2.0 * h)
+    disc = b1 * b1 - 4.0 * a2 * c0
+    if disc <= 0.0:
+        return 2.0 * h if a2 > 0.0 else 0.0
+    q = -0.5 * (b1 + math.copysign(math.sqrt(disc), b1))
+    if q == 0.0:                                     # b1 = 0 = c0: a double root at 0
+        return 2.0 * h if a2 > 0.0 else 0.0
+    r1 = q / a2
+    r2 = c0 / q
+    if r1 > r2:
+        r1, r2 = r2, r1
+    inside = max(0.0, min(r2, h) - max(r1, -h))
+    return inside if a2 < 0.0 else 2.0 * h - inside
+
+
+@jit(inline="always")
+def family_lines(q, x0, sp, x, xu, xw, hu, hw, depth, pu, pw, cuu, cww, wm):
+    """q × Σ over a family of members (the planes at x0 + j·sp of one coordinate of B, the cell's
+    points at x + x_u·Δu + x_w·Δw in it) of the measure of their traces across the cell
+    (:func:`cell_chord`): (the part where the element's depth is within 0 … w,
+    the whole trace) [N].  Along a trace the depth is the element's quadratic over the cell (slopes
+    p_u, p_w, curvatures c_uu, c_ww; the twist left out), so that a trace's loaded part ends within
+    the cell where the face leaves the side plane or w (w = 0: the whole traces alone, the loaded
+    part 0)."""
     if not q > 0.0:
-        return 0.0
-    j = nearest_member(x, x0, s)
+        return 0.0, 0.0
+    j = nearest_member(x, x0, sp)
     reach = member_reach(xu, xw, hu, hw)
-    acc = 0.0
+    load = 0.0
+    line = 0.0
     for dj in range(-1, 2):
-        r = x0 + (j + dj) * s - x
-        if abs(r) <= reach:
-            h, inv = cell_chord(r, xu, xw, hu, hw)[4:]
-            acc += 2.0 * h * inv
-    return q * acc
+        r = x0 + (j + dj) * sp - x
+        if not abs(r) <= reach:
+            continue
+        a0, b0, ka, kb, h, inv = cell_chord(r, xu, xw, hu, hw)
+        if h > 0.0 and wm > 0.0:
+            c0 = depth + pu * a0 + pw * b0 + 0.5 * (cuu * a0 * a0 + cww * b0 * b0)
+            b1 = pu * ka + pw * kb + cuu * a0 * ka + cww * b0 * kb
+            a2 = 0.5 * (cuu * ka * ka + cww * kb * kb)
+            load += inv * (covered_length(a2, b1, c0, h) - covered_length(a2, b1, c0 - wm, h))
+        line += 2.0 * h * inv
+    return q * load, q * line
 
 
 @jit(inline="always")
 def member_density(cp, x, z, xu, xw, zu, zw, hu, hw):
     """A double hull's webs and stringers smeared over a cell [Pa], (webs, stringers): q × the measure
-    of their traces across it (:func:`cell_chord`) / its section 4·h_u·h_w — the cell centred at x from
+    of their traces across it (:func:`family_lines`) / its section 4·h_u·h_w — the cell centred at x from
     midship, z above the keel, its points at x + x_u·Δu + x_w·Δw, z + z_u·Δu + z_w·Δw; the caller
     weighs them by the depth range it crushes."""
     a = 0.25 / (hu * hw)
-    return (a * _family_measure(cp[CP_WEB_Q], cp[CP_WEB_X], cp[CP_WEB_S], x, xu, xw, hu, hw),
-            a * _family_measure(cp[CP_STR_Q], cp[CP_STR_Z], cp[CP_STR_S], z, zu, zw, hu, hw))
+    return (a * family_lines(cp[CP_WEB_Q], cp[CP_WEB_X], cp[CP_WEB_S], x, xu, xw, hu, hw, 0.0, 0.0, 0.0, 0.0, 0.0,
+                             0.0)[1],
+            a * family_lines(cp[CP_STR_Q], cp[CP_STR_Z], cp[CP_STR_S], z, zu, zw, hu, hw, 0.0, 0.0, 0.0, 0.0, 0.0,
+                             0.0)[1])
 
 
 @jit(inline="always")
