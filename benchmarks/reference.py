@@ -226,7 +226,7 @@ class ReferenceCase:
             gap = dold - depth
             elastic = np.maximum(0, 1 - np.maximum(gap, 0) / sbd) if sbd > 0 else np.zeros_like(gap)
             dcell = 0.125 * abs(cosa) * (np.abs(suu) * du * du + np.abs(sww) * dw * dw)
-            front = gap <= dcell
+            front = (gap <= dcell) & ~((vn > 0) & (gap > 0))     # a face back in its crater: springback only
             live = ok & (cov > 0)
             m_crush = np.where(live & front, cov * adv, 0.0)
             m_el = np.where(live, np.where(front, cov * (1 - adv) * elastic, cov * elastic), 0.0)

@@ -163,6 +163,35 @@ def test_springback_unloading_is_linear_over_the_springback_distance():
     assert np.all(f == 0.0)
 
 
+def _back_in_the_crater(n_el, gap, sb=0.001):
+    """Indent 30 mm normally, retreat by 0.9 springback (an update), come back to ``gap`` behind the
+    deepest depth: (the force on B along the side's normal / the springback's law σ·(1 − gap/sb) over
+    the cut at that depth, the crushing part of the force / the whole)."""
+    h = harness(springback=sb, n_el=n_el)
+    bow = h_bow(h)
+    indent(h, 0.03, n=30)
+    h.eval(h.state(shift=h.axis * (0.03 - 0.9 * sb), vel=-h.axis * 0.5))
+    d = 0.03 - gap
+    f, _ = h.eval(h.state(shift=h.axis * d, vel=h.axis * 0.5), update=False)
+    law = (1 - gap / sb) * SIGMA * math.pi * bow.a * bow.b * d / bow.c
+    return -f[1] / law, np.linalg.norm(h.cs[L.CS_CF:L.CS_CF + 3]) / np.linalg.norm(f)
+
+
+@pytest.mark.parametrize("n_el", [8, 24])
+@pytest.mark.parametrize("gap", [0.5e-3, 0.2e-3])
+def test_a_bow_back_in_its_crater_meets_the_springback_and_crushes_nothing(n_el, gap):
+    """A bow that retreats within the springback and comes back is met by the springback's law until
+    it reaches the depth it crushed to: half and a fifth of the springback behind it, the force is
+    σ·(1 − gap/springback) over the cut, none of it crushing — at the default resolution and on a
+    grid of 8 elements, where a cell's crest allowance (how far behind its record an element whose
+    face recedes, the crest of the face having passed it, still crushes) exceeds half the
+    springback: the allowance is not the springback's (before, the coarse grid's force was the
+    crushing force, 2× and 1.25× the law)."""
+    ratio, crushing = _back_in_the_crater(n_el, gap)
+    assert ratio == pytest.approx(1.0, abs=1e-3)
+    assert crushing == 0.0
+
+
 def test_groove_behind_a_sliding_bulb_offers_no_resistance():
     h = harness()
     indent(h, 0.02, n=20)

@@ -417,8 +417,11 @@ def advancing_fraction(fr, su, sw, inx, iny, inz, gnorm, vn, vtx, vty, vtz, hyy,
 def crater_state(fr, gap, suu, sww):
     """(front, elastic) of an element ``gap`` behind its column's recorded depth.  "At the front":
     depth >= recorded depth, or behind it by no more than a cell whose centre has just passed the
-    crest of the face (the depth deficit of a curved face half a cell past its crest, ⅛·|δ''|·Δ²);
-    elastic = max(0, 1 − gap/springback), the part of the springback still pressing."""
+    crest of the face (the depth deficit of a curved face half a cell past its crest, ⅛·|δ''|·Δ²) —
+    a test :func:`element_load` narrows to an element whose face recedes (v·n ≤ 0), the crest
+    having passed it; one that comes back into its crater is met by the springback alone until it
+    passes its record; elastic = max(0, 1 − gap/springback), the part of the springback still
+    pressing."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
      gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
@@ -640,6 +643,8 @@ def element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, ec, edge, s, sq, qx,
     vn = vx * inx + vy * iny + vz * inz
     adv = advancing_fraction(fr, su, sw, inx, iny, inz, gnorm, vn, vx - vn * inx, vy - vn * iny, vz - vn * inz,
                              hyy, hyz, hzz, table)
+    if front and vn > 0.0 and depth < dold:          # back in its crater: springback until it passes its record
+        front = False
     el = 1.0
     if layered:
         p_el = layer_pressure(cp, bw, int(cp[CP_LAYERS]), dold)
