@@ -51,16 +51,17 @@ def p_ok(res):
 
 
 def test_an_unresolved_case_is_flagged_by_its_energy_balance_and_a_finer_step_resolves_it():
-    """Stage-wise contact with full stiction at 1 m/s is too stiff for four times the default step: its
-    balance residual reaches 0.9 %, so the case gets status ``energy_balance`` (not ``ok``); at half that
-    step it closes to 0.1 % and is ``ok``.  (At the default step it was flagged too while the apex
-    element's linear coverage made the first contact stiffer; with the curved coverage it closes there
-    to 0.16 %.)"""
+    """Stage-wise contact with full stiction at 1 m/s is too stiff for eight times the default step (17
+    steps per contact period): its balance residual reaches 8 %, so the case gets status
+    ``energy_balance`` (not ``ok``); at half that step it closes to 0.07 % and is ``ok``.  (Four times
+    the default step was flagged, at 0.9 %, while a face back in its crater re-crushed within the crest
+    allowance: a stage behind the record an earlier stage had advanced crushed again.  At the default
+    step it was flagged too while the apex element's linear coverage made the first contact stiffer.)"""
     over = {"collision.angle": 72.0, "collision.eccentricity": 0.0, "collision.speed": 1.0, "struck.side.friction_coefficient": 1.0,
             "struck.side.springback": 0.0, "solver.drag": False, "solver.restoring": False,
             "solver.contact_update": "stage", "solver.radiation": "none"}
     scn = scenario(**over)
-    scn = scn.replace(**{"solver.time_step": 4 * scn.time_step})
+    scn = scn.replace(**{"solver.time_step": 8 * scn.time_step})
     coarse = collsim.simulate(scn, timeseries=False)
     fine = collsim.simulate(scn.replace(**{"solver.time_step": scn.time_step / 2}), timeseries=False)
     assert coarse.energy.max_energy_balance_error.iloc[0] > L.BALANCE_LIMIT
