@@ -173,7 +173,8 @@ def minorsky(scenario) -> float:
 def decoupled_damage(scenario, normal_energy: float) -> tuple[float, float]:
     """(penetration depth, damage length) from the normal energy and the bow's own force law [m]: the
     paraboloid's closed form, or the cut areas of a table bow's front (``collsim.bows.ForceLaw``); a
-    layered side's pressures over depth enter through ``collsim.sides.side_work``."""
+    layered side's pressures over depth (a double hull's webs and stringers smeared over the side, at its
+    strain rate) enter through ``collsim.sides.side_work``."""
     bow, side = scenario.striking.bow, scenario.struck.side
     sb = math.sin(math.radians(scenario.collision.angle))
     if bow.shape != "paraboloid":
@@ -181,13 +182,13 @@ def decoupled_damage(scenario, normal_energy: float) -> tuple[float, float]:
         if side.model == "homogeneous":
             depth = law.depth_for(max(normal_energy, 0.0) / side.crushing_strength)
         else:
-            depth = sides.depth_for(side, law.work, normal_energy)
+            depth = sides.depth_for(side, law.work, normal_energy, scenario.normal_speed)
         return depth, law.extent(depth)[0]
     if side.model == "homogeneous":
         depth = math.sqrt(max(2.0 * normal_energy, 0.0) / scenario.oblique_stiffness)
     else:
         slope = sides.paraboloid_area_slope(bow, scenario.collision.angle)
-        depth = sides.depth_for(side, lambda s: 0.5 * slope * s * s, normal_energy)
+        depth = sides.depth_for(side, lambda s: 0.5 * slope * s * s, normal_energy, scenario.normal_speed)
     length = 2.0 * bow.a * math.sqrt(depth / (bow.c * sb)) / sb
     return depth, length
 

@@ -304,7 +304,7 @@ def pack_table_bow_case(scenario: Scenario, row: np.ndarray) -> None:
     if side.model == "homogeneous":
         delta = law.depth_for(minorsky(scenario) / side.crushing_strength)
     else:
-        delta = sides.depth_for(side, law.work, minorsky(scenario))
+        delta = sides.depth_for(side, law.work, minorsky(scenario), scenario.normal_speed)
     width, height = law.extent(min(1.25 * delta, law.described_depth) if delta > 0 else law.described_depth)
     sb = math.sin(math.radians(col.angle))
     full_w, full_h = 2.0 * tab.y_max, tab.z_max - tab.z0

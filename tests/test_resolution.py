@@ -88,21 +88,26 @@ def test_a_patch_a_few_cells_wide_gets_its_force(beta, s_axial):
 
 def test_the_grid_is_sized_from_the_patch_the_case_develops():
     """contact_elements cells across the expected patch: a faster case (a larger patch) gets larger
-    cells; and the expected advance is not short of the one the case develops (the patch the cells were
-    sized for holds the developed one), for a pointed and a blunter bulb."""
+    cells; and the expected advance is neither short of the one the case develops (the patch the cells
+    were sized for holds the developed one) nor more than 2.6 times it (cells at most 1.6 times the
+    intended size), for a pointed and a blunter bulb and for a double hull, whose webs and stringers
+    the estimate must count (smeared, ``collsim.sides.layer_table``: without them it read 3.4 times
+    the developed advance on the shipped double-hull case)."""
     base = collsim.load_scenario(SC / "model_scale_oblique_60.toml")
     blunt = {"striking.bow.a": 0.05, "striking.bow.b": 0.05, "striking.bow.c": 0.25, "striking.bow.length": 0.12,
              "solver.time_step": 1e-3}
+    double_hull = collsim.load_scenario(SC / "full_scale_inland_tanker_double_hull.toml")
     sizes = {}
-    for v, over in ((0.3, {}), (0.6, {}), (1.2, {}), (0.6, blunt)):
-        scn = base.replace(**{"collision.speed": v, **over})
+    for v, over in ((0.3, {}), (0.6, {}), (1.2, {}), (0.6, blunt), (None, "double hull")):
+        scn = double_hull if v is None else base.replace(**{"collision.speed": v, **over})
         row = pack_case(scn)
         bow = scn.striking.bow
         s = expected_axial_advance(scn)
         assert row[L.CP_GRID_DU] == pytest.approx(2 * bow.a * math.sqrt(s / bow.c) / scn.solver.contact_elements)
         r = collsim.simulate(scn, timeseries=False)
         developed = r.penetration.max_penetration.iloc[0] / math.sin(math.radians(scn.collision.angle))
-        assert developed <= s
+        print(f"\n{over if v is None else v}: expected axial advance {s:.4g} m, developed {developed:.4g} m")
+        assert developed <= s <= 2.6 * developed
         sizes[v, bool(over)] = row[L.CP_GRID_DU]
     assert sizes[0.3, False] < sizes[0.6, False] < sizes[1.2, False]
 

@@ -388,6 +388,49 @@ def test_a_member_resists_by_its_folding_force_times_the_area_of_its_cut(family)
         assert diff == pytest.approx(expect, rel=5e-3)
 
 
+@pytest.mark.parametrize("family, delta", [("web", 0.6), ("web", 1.5), ("stringer", 0.6), ("stringer", 1.5)])
+def test_the_decoupled_work_smears_the_members_as_the_mean_over_where_they_sit(family, delta):
+    """The decoupled models (and the crush grid's sizing) see a double hull's webs and stringers smeared
+    over the side (``collsim.sides.layer_table``). Thickening one family's plates changes its line force
+    q alone (the shells' layers stay), so the decoupled work of a normal push to δ changes by Δq × the
+    area of the family's planes the bulb crossed within the double side (depths 0 … w), averaged over
+    where the planes sit relative to the bulb's axis — the kernel's lines of the test above, sampled at
+    64 positions across a spacing. Inside the double side (0.6 m) and past the inner hull (1.5 m, the
+    shells torn, the members loaded only between the shells). Before, the decoupled work left the
+    members out and put the double hull's decoupled penetration 2.2–3.0× deeper than the coupled one
+    (the family benchmark's cases), and the crush grid's cells that much coarser."""
+    base = double_hull_scenario()
+    thick = base.replace(**{f"struck.side.double_hull.{family}_thickness": 0.012})
+    bow = base.striking.bow
+    slope = sides.paraboloid_area_slope(bow, 90.0)
+    i = 0 if family == "web" else 3
+    members = base.struck.side.structure().members
+    dq = thick.struck.side.structure().members[i] - members[i]
+    spacing, w = members[i + 2], members[6]
+    half, other = (bow.a, bow.b) if family == "web" else (bow.b, bow.a)
+    dd = np.linspace(0.0, min(delta, w), 20001)
+
+    def crossed(y):            # the plane at y from the axis: ∫ over its depths 0 … min(δ, w) of the chord
+        return np.trapezoid(2 * other * np.sqrt(np.clip((delta - dd) / bow.c - (y / half) ** 2, 0.0, None)), dd)
+
+    reach = half * math.sqrt(delta / bow.c)
+    n = int(reach / spacing) + 2
+    mean = np.mean([sum(crossed(phi + j * spacing) for j in range(-n, n + 1))
+                    for phi in (np.arange(64) + 0.5) / 64 * spacing])
+    diff = (sides.side_work(thick.struck.side, lambda s: 0.5 * slope * s * s, delta)
+            - sides.side_work(base.struck.side, lambda s: 0.5 * slope * s * s, delta))
+    assert diff == pytest.approx(dq * mean, rel=1e-3)
+
+
+def test_the_decoupled_penetration_of_a_double_hull_takes_its_strain_rate():
+    """With ``strain_rate`` the kernel's side is that of the case's normal speed; so is the decoupled one's:
+    a stiffer side, a shallower decoupled penetration for the same normal energy."""
+    slow = double_hull_scenario()
+    fast = slow.replace(**{"struck.side.double_hull.strain_rate": True})
+    e = minorsky(slow)
+    assert decoupled_damage(fast, e)[0] < 0.9 * decoupled_damage(slow, e)[0]
+
+
 def test_member_traces_across_the_cells_add_up_to_the_line_and_load_where_the_depth_says():
     """``sides.cell_chord``: over a grid of cells, the measures of a member's traces across the cells
     (its plane's line x_u·Δu + x_w·Δw = r, ∫∫ δ(x_u·Δu + x_w·Δw − r) over each) add up to the line's
