@@ -18,7 +18,9 @@ around the member by a seeded generator (``numpy.random.default_rng(2026)``). Pe
   most 400, and half the time step — #16's reference) on the member's first eight cases: the worst
   error of the deformation energy and of the maximum penetration, how many of the cases are within
   the targets (0.1 %, 1 %), and how many of them end their contact at a different time in the two
-  runs (a momentary separation one run stops at and the other runs past: "ends≠");
+  runs (a momentary separation one run stops at and the other runs past: "ends≠"); and the same
+  comparison with ``solver.end_dwell = 1`` in both runs ("ΔE dw", "Δδ dw", "within"), where both go on
+  past a momentary separation and what differs is the resolution alone;
 - on the same cases, what a second impact after a momentary separation changes (``solver.end_dwell
   = 1`` against the default end at the first separation): the largest change of the deformation
   energy and of the damage length ("2nd ΔE", "2nd ΔL").
@@ -93,31 +95,44 @@ ACCURACY_CASES = 8
 END_DIFFERS = 0.1
 
 
+def _errors(a, b):
+    """|a/b − 1| of the deformation energy and of the maximum penetration of two runs' results."""
+    return (abs(a.energy.deformation_energy.iloc[0] / b.energy.deformation_energy.iloc[0] - 1),
+            abs(a.penetration.max_penetration.iloc[0] / b.penetration.max_penetration.iloc[0] - 1))
+
+
 def accuracy(scns, k=ACCURACY_CASES):
     """Default vs four-times refined (contact elements × 4, at most 400, and half the step) on the first
     ``k`` cases: the worst relative errors of energy and penetration, the number of cases within #16's
     targets (0.1 %, 1 %), and the number whose two runs' contact durations differ by more than
     END_DIFFERS of the refined one's (one run ended at a momentary separation the other ran past).
-    And the default against ``solver.end_dwell = 1`` (a second impact simulated): the largest relative
-    change of the deformation energy and of the damage length."""
-    e_err, p_err, within, ends, e_dw, l_dw = [], [], 0, 0, [0.0], [0.0]
+    The same with ``solver.end_dwell = 1`` in both runs (both go on past a momentary separation, so that
+    what differs is the resolution alone): the worst errors and the number within the targets.  And the
+    default against ``solver.end_dwell = 1`` (a second impact simulated): the largest relative change of
+    the deformation energy and of the damage length."""
+    r = {"e": [], "p": [], "within": 0, "ends": 0, "e_dw": [0.0], "l_dw": [0.0], "e_both": [], "p_both": [],
+         "within_both": 0}
+    dwell = {"solver.end_dwell": 1.0}
     for scn in scns[:k]:
         a = collsim.simulate(scn, timeseries=False)
-        c = collsim.simulate(scn.replace(**{"solver.end_dwell": 1.0}), timeseries=False)
-        e_dw.append(c.energy.deformation_energy.iloc[0] / a.energy.deformation_energy.iloc[0] - 1)
+        c = collsim.simulate(scn.replace(**dwell), timeseries=False)
+        r["e_dw"].append(c.energy.deformation_energy.iloc[0] / a.energy.deformation_energy.iloc[0] - 1)
         la, lc = a.penetration.damage_length.iloc[0], c.penetration.damage_length.iloc[0]
-        l_dw.append(lc / la - 1 if la > 0 else 0.0)
+        r["l_dw"].append(lc / la - 1 if la > 0 else 0.0)
         fine = scn.replace(**{"solver.contact_elements": min(400, 4 * scn.solver.contact_elements),
                               "solver.time_step": scn.time_step / 2})
         b = collsim.simulate(fine, timeseries=False)
-        e = abs(a.energy.deformation_energy.iloc[0] / b.energy.deformation_energy.iloc[0] - 1)
-        p = abs(a.penetration.max_penetration.iloc[0] / b.penetration.max_penetration.iloc[0] - 1)
-        e_err.append(e)
-        p_err.append(p)
-        within += int(e <= 1e-3 and p <= 1e-2)
+        for tag, (x, y) in (("", (a, b)), ("_both", (c, collsim.simulate(fine.replace(**dwell), timeseries=False)))):
+            e, p = _errors(x, y)
+            r["e" + tag].append(e)
+            r["p" + tag].append(p)
+            r["within" + tag] += int(e <= 1e-3 and p <= 1e-2)
         da, db = a.penetration.contact_duration.iloc[0], b.penetration.contact_duration.iloc[0]
-        ends += int(abs(da - db) > END_DIFFERS * db)
-    return max(e_err), max(p_err), within, ends, max(e_dw, key=abs), max(l_dw, key=abs)
+        r["ends"] += int(abs(da - db) > END_DIFFERS * db)
+    return {"energy_err_refined": max(r["e"]), "penetration_err_refined": max(r["p"]), "within_targets": r["within"],
+            "ends_differ": r["ends"], "energy_err_refined_dwell": max(r["e_both"]),
+            "penetration_err_refined_dwell": max(r["p_both"]), "within_targets_dwell": r["within_both"],
+            "second_impact_energy": max(r["e_dw"], key=abs), "second_impact_damage_length": max(r["l_dw"], key=abs)}
 
 
 def run_member(name, path, over, n):
@@ -130,14 +145,11 @@ def run_member(name, path, over, n):
     costs = per_case_costs(packed, n)
     steps = out[:, L.OUT_N_STEPS]
     per_step = [c / s for c, s in zip(costs, steps) if s > 0]
-    e_err, p_err, within, ends, e_dw, l_dw = accuracy(scns)
     return {"member": name, "cases": n, "cases_per_s": n / wall, "cost_median_ms": 1e3 * statistics.median(costs),
             "cost_p95_ms": 1e3 * float(np.quantile(costs, 0.95)), "steps_median": float(np.median(steps)),
             "us_per_step": 1e6 * statistics.median(per_step), "ok": int(np.sum(status == L.STATUS_OK)),
             "passed_over": float(out[:, L.OUT_SKIPPED].sum() / max(out[:, L.OUT_COLUMNS].sum(), 1.0)),
-            "energy_err_refined": e_err, "penetration_err_refined": p_err,
-            "accuracy_cases": min(ACCURACY_CASES, n), "within_targets": within, "ends_differ": ends,
-            "second_impact_energy": e_dw, "second_impact_damage_length": l_dw, "wall_s": wall}
+            "accuracy_cases": min(ACCURACY_CASES, n), **accuracy(scns), "wall_s": wall}
 
 
 def main(argv=None) -> int:
@@ -151,7 +163,7 @@ def main(argv=None) -> int:
     rows = [run_member(name, path, over, n) for name, path, over in MEMBERS]
     head = (f"{'member':38}{'cases/s':>9}{'median ms':>11}{'p95 ms':>9}{'steps':>7}{'µs/step':>9}{'passed':>8}"
             f"{'ΔE ref':>9}"
-            f"{'Δδ ref':>9}{'within':>8}{'ends≠':>6}{'2nd ΔE':>9}{'2nd ΔL':>9}")
+            f"{'Δδ ref':>9}{'within':>8}{'ends≠':>6}{'ΔE dw':>8}{'Δδ dw':>8}{'within':>8}{'2nd ΔE':>9}{'2nd ΔL':>9}")
     print(f"family of {len(rows)} members × {n} cases, memory radiation, {numba.get_num_threads()} threads")
     print(head)
     for r in rows:
@@ -159,13 +171,15 @@ def main(argv=None) -> int:
               f"{r['steps_median']:7.0f}{r['us_per_step']:9.1f}{100 * r['passed_over']:7.0f}%"
               f"{100 * r['energy_err_refined']:8.2f}%"
               f"{100 * r['penetration_err_refined']:8.2f}%{r['within_targets']:>5}/{r['accuracy_cases']}"
-              f"{r['ends_differ']:>6}{100 * r['second_impact_energy']:+8.2f}%"
+              f"{r['ends_differ']:>6}{100 * r['energy_err_refined_dwell']:7.2f}%"
+              f"{100 * r['penetration_err_refined_dwell']:7.2f}%{r['within_targets_dwell']:>5}/{r['accuracy_cases']}"
+              f"{100 * r['second_impact_energy']:+8.2f}%"
               f"{100 * r['second_impact_damage_length']:+8.1f}%")
     total = sum(r["cases"] for r in rows) / sum(r["wall_s"] for r in rows)
     spread = max(r["us_per_step"] for r in rows) / min(r["us_per_step"] for r in rows)
     print(f"whole family: {total:.0f} cases/s; cost per step, largest / smallest member: {spread:.1f}×")
     print("targets (#16): every member ≥ 150 cases/s, the family ≥ 300 cases/s, cost per step within 1.5×, "
-          "energy within 0.1 % and penetration within 1 % of the refined run")
+          "energy within 0.1 % and penetration within 1 % of the refined run (\"dw\": both runs with end_dwell = 1)")
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps({"members": rows, "family_cases_per_s": total, "step_cost_spread": spread},

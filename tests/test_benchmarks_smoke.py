@@ -36,6 +36,7 @@ def test_quick_family_benchmark_runs_and_reports_every_member(tmp_path):
     for r in data["members"]:
         assert r["ok"] == r["cases"] and r["us_per_step"] > 0 and r["cost_p95_ms"] >= r["cost_median_ms"]
         assert r["accuracy_cases"] == 8 and 0 <= r["within_targets"] <= 8 and 0 <= r["ends_differ"] <= 8
+        assert 0 <= r["within_targets_dwell"] <= 8 and r["energy_err_refined_dwell"] >= 0.0
         # a table bow evaluates every column (not convex); a paraboloid passes over some of a long contact's
         assert (r["passed_over"] == 0.0) if "bulb-and-stem" in r["member"] else (0.0 < r["passed_over"] < 1.0)
         # a dwell runs on past the first separation: it can add deformation and damage, never take any away
