@@ -573,6 +573,16 @@ def crushing_coverage(cp, bw, cov, dm, eps, sigma, layered, p_mem):
 
 
 @jit(inline="always")
+def column_x(fr, uc, wc, s):
+    """x from B's midship [m] of the point s along the column at (u, w) of the grid (its face point
+    at the face's s)."""
+    (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
+     ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
+     gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
+    return gox + uc * ge1x + wc * ge2x + s * gd0x + lcg_b
+
+
+@jit(inline="always")
 def member_lines(fr, cp, wm, uc, wc, s, pz, depth, su, sw, suu, sww):
     """A double hull's webs and stringers on the element of column (u, w), its face point s along it
     at ``depth`` (``pz`` its B-frame height; s_u, s_w, s_uu, s_ww the face's slopes and curvatures
@@ -591,7 +601,7 @@ def member_lines(fr, cp, wm, uc, wc, s, pz, depth, su, sw, suu, sww):
     cww = cosa * sww
     hu = 0.5 * du
     hw = 0.5 * dw
-    x = gox + uc * ge1x + wc * ge2x + s * gd0x + lcg_b
+    x = column_x(fr, uc, wc, s)
     lw, tw = family_lines(cp[CP_WEB_Q], cp[CP_WEB_X], cp[CP_WEB_S], x, ge1x + su * gd0x, ge2x + sw * gd0x, hu, hw,
                           depth, pu, pw, cuu, cww, wm)
     ls, ts = family_lines(cp[CP_STR_Q], cp[CP_STR_Z], cp[CP_STR_S], pz + kg_b, ge1z + su * gd0z, ge2z + sw * gd0z, hu,
@@ -648,7 +658,7 @@ def element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, ec, edge, s, sq, qx,
     el = 1.0
     if layered:
         p_el = layer_pressure(cp, bw, int(cp[CP_LAYERS]), dold)
-        if has_members(cp) and 0.0 < dold <= wm:
+        if 0.0 < dold <= wm:                          # wm = 0 without members
             p_el += mem
         el = p_el / sigma
     m_crush, m_el = traction_parts(cov, cov_load, el, adv, front, elastic)
@@ -665,7 +675,7 @@ def element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, ec, edge, s, sq, qx,
     xlo = zlo = math.inf
     xhi = zhi = -math.inf
     if damaged:
-        px = gox + uc * ge1x + wc * ge2x + s * gd0x + lcg_b
+        px = column_x(fr, uc, wc, s)
         xlo, xhi, zlo, zhi = crushed_extent(depth, ne1 + cosa * su, ne2 + cosa * sw, 0.5 * du, 0.5 * dw, px,
                                             pz + kg_b, ge1x + su * gd0x, ge2x + sw * gd0x, ge1z + su * gd0z,
                                             ge2z + sw * gd0z)
@@ -721,8 +731,8 @@ def lid_load(i, j, fr, depth, sw, dz_lo, dz_hi, s, qx, qy, qzr, pz, bw, cp, laye
     if layered:
         p_cum = cumulative_pressure(cp, bw, int(cp[CP_LAYERS]), depth)
         if has_members(cp):
-            web, stringer = member_density(cp, gox + uc * ge1x + wc * ge2x + s * gd0x + lcg_b, pz + kg_b, ge1x, ge2x,
-                                           ge1z, ge2z, 0.5 * du, 0.5 * dw)
+            web, stringer = member_density(cp, column_x(fr, uc, wc, s), pz + kg_b, ge1x, ge2x, ge1z, ge2z, 0.5 * du,
+                                           0.5 * dw)
             web *= min(depth, cp[CP_MEMBER_W])
             stringer *= min(depth, cp[CP_MEMBER_W])
             p_cum += web + stringer
@@ -730,7 +740,7 @@ def lid_load(i, j, fr, depth, sw, dz_lo, dz_hi, s, qx, qy, qzr, pz, bw, cp, laye
         p_cum = sigma * depth
     half = 0.5 * depth / cosa
     N = p_cum * du * dw / (cosa * dzc)
-    px = gox + uc * ge1x + wc * ge2x + (s - half) * gd0x + lcg_b
+    px = column_x(fr, uc, wc, s - half)
     hx = 0.5 * (abs(ge1x) * du + abs(ge2x) * dw) + abs(gd0x) * half
     zl = pz + kg_b + z_lid
     return (True, qx - half * da0, qy - half * da1, qz - half * da2, -n * N, px - hx, px + hx,
