@@ -75,3 +75,25 @@ def test_end_dwell_is_validated_and_left_out_of_the_hash_at_its_default():
     with pytest.raises(ScenarioError) as exc:
         scenario_from_dict(d)
     assert str(exc.value).startswith("solver.end_dwell: must be in [0, 20] (got -1")
+
+
+def test_a_shallow_second_impact_converges_with_the_step_and_a_quarter_of_it_resolves_it():
+    """docs/model.md §7, "A second impact needs a finer step": one of the family benchmark's inland-tanker
+    cases, whose tanks swing the struck ship back onto the bow after the first impact (over by 0.41 s),
+    and whose second impact crushes only 15–18 mm past the first's record. Its deformation energy
+    with the dwell converges as the step falls — the error against ⅛ of the default step shrinks at
+    each halving — and the documented setting, a quarter of the default step, is within 0.1 % of it
+    (measured: +0.95, +0.29, +0.02 % at 1, ½, ¼)."""
+    scn = collsim.load_scenario(INLAND).replace(**{
+        "collision.angle": 83.337, "collision.eccentricity": -0.05473, "collision.speed": 3.4183,
+        "solver.end_dwell": 1.0})
+    dt = scn.time_step
+    energy = {f: collsim.simulate(scn.replace(**{"solver.time_step": f * dt}), timeseries=False)
+              .energy.deformation_energy.iloc[0] for f in (1.0, 0.5, 0.25, 0.125)}
+    first = collsim.simulate(scn.replace(**{"solver.end_dwell": 0.0, "solver.time_step": 0.125 * dt}),
+                             timeseries=False).energy.deformation_energy.iloc[0]
+    assert energy[0.125] > 1.01 * first                     # the second impact crushes: over 1 % more
+    err = {f: abs(e / energy[0.125] - 1.0) for f, e in energy.items()}
+    print(f"\nsecond impact: energy errors against 1/8 of the step {err}")
+    assert err[1.0] > err[0.5] > err[0.25]
+    assert err[0.25] < 1e-3
