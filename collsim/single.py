@@ -50,6 +50,12 @@ def preflight(scenario: Scenario, memo: IdentityMemo | None = None) -> list[str]
     if dt > period / 40:
         out.append(f"solver.time_step = {dt:g} s gives only {period / dt:.0f} steps per contact period "
                    f"({period:.3g} s); results may not be converged")
+    sol = scenario.solver
+    if sol.end_dwell > 0.0 and sol.time_step is None:
+        out.append(f"solver.end_dwell = {sol.end_dwell:g} at the default time step ({dt:.3g} s): a second impact "
+                   f"that crushes only a little past the first one's depth needs about a quarter of that step "
+                   f"for its energy within 0.1 % (docs/model.md §7); check the energies with a smaller "
+                   f"solver.time_step")
     return out + ships
 
 

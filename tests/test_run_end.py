@@ -64,6 +64,20 @@ def test_a_second_impact_after_the_separation_adds_deformation_energy_and_the_ba
     assert abs(dwelt.energy.max_energy_balance_error.iloc[0]) < 5e-3
 
 
+def test_a_dwell_at_the_default_step_is_warned_about_and_an_explicit_step_is_not():
+    """The preflight names the key and the documented setting (a quarter of the default step) for a dwell
+    at the default step; with the step given, or without a dwell, it says nothing of it."""
+    from collsim.single import preflight
+
+    base = collsim.load_scenario(INLAND)
+    dwell = base.replace(**{"solver.end_dwell": 1.0})
+    msgs = [m for m in preflight(dwell) if m.startswith("solver.end_dwell")]
+    assert len(msgs) == 1 and "quarter" in msgs[0] and f"{dwell.time_step:.3g} s" in msgs[0], msgs
+    assert not any(m.startswith("solver.end_dwell") for m in preflight(base))
+    given = dwell.replace(**{"solver.time_step": dwell.time_step / 4})
+    assert not any(m.startswith("solver.end_dwell") for m in preflight(given))
+
+
 def test_end_dwell_is_validated_and_left_out_of_the_hash_at_its_default():
     d = read_toml(INLAND)
     base = scenario_from_dict(d)
