@@ -122,7 +122,8 @@ def accuracy(scns, k=ACCURACY_CASES):
         fine = scn.replace(**{"solver.contact_elements": min(400, 4 * scn.solver.contact_elements),
                               "solver.time_step": scn.time_step / 2})
         b = collsim.simulate(fine, timeseries=False)
-        for tag, (x, y) in (("", (a, b)), ("_both", (c, collsim.simulate(fine.replace(**dwell), timeseries=False)))):
+        d = collsim.simulate(fine.replace(**dwell), timeseries=False)
+        for tag, x, y in (("", a, b), ("_both", c, d)):
             e, p = _errors(x, y)
             r["e" + tag].append(e)
             r["p" + tag].append(p)

@@ -38,12 +38,14 @@ def layer_table(side, ruptured: int = 0, normal_speed: float = 0.0) -> tuple[np.
     each trace where it is (``collsim.kernels.sides.family_lines``).  Memoised per side (a bisection asks
     hundreds of times); read-only arrays."""
     st = side.structure(normal_speed)
-    rows = list(st.layers)
+    d0, d1 = [r[0] for r in st.layers], [r[1] for r in st.layers]
+    p = [residual if 0 <= plating < ruptured else pk for _, _, pk, residual, _, plating in st.layers]
     if st.members is not None:
         q_w, _, s_w, q_s, _, s_s, w = st.members
-        rows.append((0.0, w, q_w / s_w + q_s / s_s, q_w / s_w + q_s / s_s, 0, -1))
-    p = [residual if 0 <= plating < ruptured else pk for _, _, pk, residual, _, plating in rows]
-    out = np.array([r[0] for r in rows]), np.array([r[1] for r in rows]), np.array(p)
+        d0.append(0.0)
+        d1.append(w)
+        p.append(q_w / s_w + q_s / s_s)
+    out = np.array(d0), np.array(d1), np.array(p)
     for a in out:
         a.flags.writeable = False
     return out
