@@ -67,7 +67,7 @@ def test_a_paraboloid_lines_plan_is_reproduced_exactly_by_the_table():
 
 
 def test_the_kernel_and_numpy_evaluations_of_a_table_agree():
-    """Two implementations of the patches (the kernel's scalar Horner loop, NumPy's einsum over the
+    """Two implementations of the patches (the kernel's Horner in u and t, written out; NumPy's einsum over the
     same coefficients) at random points of the bulb-and-stem table, both halves and beyond the edges."""
     scn = collsim.load_scenario(STEM)
     tab = front_table(scn.striking)

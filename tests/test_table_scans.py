@@ -11,7 +11,7 @@ import pytest
 import collsim
 from collsim.bows import front_table, table_rows
 from collsim.kernels import layout as L
-from collsim.kernels.fronts import deepest_node, table_footprint
+from collsim.kernels.fronts import FOOTPRINT_NODES, deepest_node, table_footprint
 from collsim.model import scenario_from_dict
 from collsim.model.scenario import read_toml
 from helpers import SCENARIOS, paraboloid_waterlines
@@ -95,7 +95,7 @@ def frame(rng, tab, n):
 
 def naive_footprint(tab, cs, gg, RBA):
     """Every cell's bound (the kernel's formula); each passing cell's own four corners' (u, w), widened
-    and put on the grid as table_footprint does for each reaching cell (after _cell_corners); the
+    and put on the grid as table_footprint does for each reaching cell (after _cell_box); the
     rows' column ranges their union, the box their bounding box."""
     n, d_off = cs[L.CS_NA:L.CS_NA + 3], cs[L.CS_DOFF]
     q0, e1, e2 = cs[L.CS_Q0:L.CS_Q0 + 3], cs[L.CS_E1:L.CS_E1 + 3], cs[L.CS_E2:L.CS_E2 + 3]
@@ -154,7 +154,7 @@ def test_the_footprint_is_the_full_scans_and_holds_every_point_in_the_side(table
     for n in normals(rng, 24):
         cs, gg = frame(rng, tab, n)
         ranges = np.full(2 * int(gg[L.GG_NU]), -7.0)
-        *box, count = table_footprint(rows, 0, gg, RBA, cs, ranges)
+        *box, count = table_footprint(rows, 0, gg, RBA, cs, ranges, np.full(FOOTPRINT_NODES, np.nan))
         box = tuple(box)
         want, want_rows = naive_footprint(tab, cs, gg, RBA)
         assert box == want

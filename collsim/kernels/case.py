@@ -30,7 +30,7 @@ from ._jit import borrow, jit
 from .complementary import (beam_energy, beam_rhs, max_wave_ratio, mode_shape, slosh_energies, slosh_rhs,
                             slosh_wrench)
 from .contact import VIRGIN, contact_eval, crushed_volume, friction_vreg
-from .fronts import table_size
+from .fronts import FOOTPRINT_NODES, table_size
 from .hydro import drag_wrench, restoring_wrench
 from .integrator import N_STAGES, dp5_error_norm, dp5_solution, dp5_stage_state
 from .layout import (BOW_TABLE, GR_SECTION, N_GRID_FIELDS, SH_BOW_TAB, CP_FC_X, CP_FC_Y, CP_GLANCING, CP_GRID_DU, CP_GRID_DW, CP_GRID_HU, CP_GRID_HW,
@@ -646,12 +646,13 @@ def contact_scratch(sa, bw, nu):
     """The contact scratch of one case (CS_* slots), with a table bow's front table copied behind them
     from CS_TABLE (its block of the bow table, ``collsim.kernels.fronts``) and, behind the table, the
     column range of each of the crush grid's ``nu`` rows that can be in contact
-    (``fronts.table_footprint``, from ``fronts.rows_offset``)."""
+    (``fronts.table_footprint``, from ``fronts.rows_offset``) and the footprint's node scratch
+    (``fronts.FOOTPRINT_NODES``)."""
     if sa[SH_BOW_SHAPE] != BOW_TABLE:
         return np.zeros(N_CS)
     o = int(sa[SH_BOW_TAB])
     n = table_size(bw, o)
-    cs = np.zeros(N_CS + n + 2 * nu)
+    cs = np.zeros(N_CS + n + 2 * nu + FOOTPRINT_NODES)
     cs[N_CS:N_CS + n] = bw[o:o + n]
     return cs
 

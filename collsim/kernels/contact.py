@@ -79,7 +79,7 @@ from ._jit import borrow, jit
 from .complementary import mode_shape
 from .sides import (covered_length, family_lines, cumulative_pressure, has_members, layer_p, layer_pressure, layer_volumes, mean_pressure,
                     member_density, rupture_begin, rupture_end)
-from .fronts import (edge_fraction, face_point_table, grid_box, rows_offset, table_deepest, table_footprint,
+from .fronts import (FOOTPRINT_NODES, edge_fraction, face_point_table, grid_box, rows_offset, table_deepest, table_footprint,
                      table_heights)
 from .layout import (BOW_TABLE, CD_SKIPPED, CP_COLUMN_SKIP, CS_SKIP_BEND, CS_SKIP_DM, CS_SKIP_DW, CS_SKIP_M, CS_SKIP_N,
                      CS_SKIP_R, CS_SKIP_TIP, CS_SKIP_W, CS_SKIPPED, CS_MEMBER_E,
@@ -1023,8 +1023,9 @@ def contact_eval(y, case, ws, update):
     i0 = i1 = j0 = j1 = 0
     if sa[SH_BOW_SHAPE] == BOW_TABLE:               # each row's own column range, behind the table in cs
         o_r = rows_offset(cs)
-        i0, i1, j0, j1, grid_out, overrun, visited = table_footprint(cs, CS_TABLE, gg, Rs[R_BA], cs,
-                                                                     cs[o_r:o_r + 2 * int(gg[GG_NU])])
+        o_n = o_r + 2 * int(gg[GG_NU])                  # the footprint's node scratch behind the rows
+        i0, i1, j0, j1, grid_out, overrun, visited = table_footprint(cs, CS_TABLE, gg, Rs[R_BA], cs, cs[o_r:o_n],
+                                                                     cs[o_n:o_n + FOOTPRINT_NODES])
     else:
         rstar = immersed_radius(sa, cs)
         if rstar > 0.0:
