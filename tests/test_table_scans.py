@@ -121,10 +121,10 @@ def naive_footprint(tab, cs, gg, RBA):
                         if tab.M[i + ci, j + cj] < 0.0 and n @ p + d_off > 0.0:
                             pz = RBA[2] @ p + cs[L.CS_T + 2]
                             overrun |= bool(gg[L.GG_Z_KEEL] <= pz <= gg[L.GG_Z_DECK])
-                ia = math.floor((min(u) - step - u0) * (1.0 / du)) - 1
-                ib = math.ceil((max(u) + step - u0) * (1.0 / du)) + 1
-                ja = math.floor((min(w) - step - u0) * (1.0 / du)) - 1
-                jb = math.ceil((max(w) + step - u0) * (1.0 / du)) + 1
+                ia = math.floor((min(u) - step - u0) * (1.0 / du))      # the crush cells it can overlap
+                ib = math.ceil((max(u) + step - u0) * (1.0 / du))
+                ja = math.floor((min(w) - step - u0) * (1.0 / du))
+                jb = math.ceil((max(w) + step - u0) * (1.0 / du))
                 assert 0 <= ia and ib <= nu and 0 <= ja and jb <= nw       # the test's grid clips nothing
                 for r in range(ia, ib):
                     lo, hi = rows.get(r, (nw, 0))

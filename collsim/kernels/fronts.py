@@ -343,15 +343,14 @@ def table_footprint(bw, o, gg, RBA, cs, rows, nodes):
     n_x·(x_ref − F) + n_y·y + n_z·z + d_off bounded above by the cell's lower bound of F and its
     corners' linear part (:func:`_cell_reach`; whole blocks of cells skipped by their own bound) —
     adds the grid box of its corners' (u, w), widened by what the front between the corners can
-    add and by a crush-grid cell on every side (as :func:`grid_box`), clipped to the grid.  ``rows``
+    add, clipped to the grid: the crush cells its projection along the columns can overlap.  ``rows``
     (2·n_u) receives per grid row i the columns [rows[2i], rows[2i + 1]) that hold the boxes crossing
-    it (empty: n_w, 0); a column outside them is outside every reaching cell's box, as it was
-    outside the one bounding box before (the contact is not rectangular in the grid: a bulb below a
-    stem).  The cells' boxes are gathered without their margin cell, which is added once to the
-    rows at the end (widening each box by a row and a column widens their union by the same).  The
-    corners' (u, w) are computed once for each node of a block with a reaching cell, into ``nodes``
-    (FOOTPRINT_NODES), where each cell computed its own four (neighbouring cells share them): the same
-    arithmetic, so the same boxes to the last bit, at a fifth less time.
+    it (empty: n_w, 0); a column outside them is outside every reaching cell's box (the contact is
+    not rectangular in the grid: a bulb below a stem), so no part of the front in the side lies in
+    its cell.  No margin cell is added: the columns it added (29 % of those visited on the
+    bulb-and-stem member) had their whole cell outside the side (docs/model.md §4).  The corners'
+    (u, w) are computed once for each node of a block with a reaching cell, into ``nodes``
+    (FOOTPRINT_NODES), where each cell computed its own four (neighbouring cells share them).
     Returns (i0, i1, j0, j1, grid_out, overrun, count): the rows' bounding box, grid_out when a cell's
     box had to be clipped, overrun when a node beyond the described bow lies in the side between B's
     keel and deck, and the number of columns the rows hold (the columns the contact visits)."""
@@ -389,12 +388,12 @@ def table_footprint(bw, o, gg, RBA, cs, rows, nodes):
                         filled = True
                     umin, umax, wmin, wmax, corner_overrun = _cell_box(nodes, i - i_lo, j - j_lo)
                     overrun = overrun or corner_overrun
-                    ia = int(math.floor((umin - step - u0) * idu))      # the box without its margin cell
+                    ia = int(math.floor((umin - step - u0) * idu))
                     ib = int(math.ceil((umax + step - u0) * idu))
                     ja = int(math.floor((wmin - step - w0) * idw))
                     jb = int(math.ceil((wmax + step - w0) * idw))
                     if ia < 1 or ja < 1 or ib > nu - 1 or jb > nw - 1:
-                        grid_out = True                     # clipped once the margin cell is added
+                        grid_out = True             # within a cell of the grid's edge (as grid_box)
                     ia = max(ia, 0)
                     ib = min(ib, nu)
                     if ib <= ia:
@@ -404,28 +403,21 @@ def table_footprint(bw, o, gg, RBA, cs, rows, nodes):
                             rows[2 * r] = ja
                         if jb > rows[2 * r + 1]:
                             rows[2 * r + 1] = jb
-    i0, i1, j0, j1, count = _widen_rows(rows, nu, nw, big)
+    i0, i1, j0, j1, count = _close_rows(rows, nu, nw, big)
     return i0, i1, j0, j1, grid_out, overrun, count
 
 
 @jit(inline="always")
-def _widen_rows(rows, nu, nw, big):
-    """The rows' column ranges of :func:`table_footprint` (``big`` where none) widened by the margin
-    cell — row r takes rows r − 1, r, r + 1, one column more on each side — and clipped to the grid
-    (n_w columns); empty rows as (n_w, 0) (all of them when no cell reached: every range stays
+def _close_rows(rows, nu, nw, big):
+    """The rows' column ranges of :func:`table_footprint` (``big`` where none) clipped to the grid
+    (n_w columns), empty rows as (n_w, 0) (all of them when no cell reached: every range stays
     (big, −big)).  Returns the rows' bounding box (i0, i1, j0, j1), (0, 0, 0, 0) when empty, and the
     number of columns the rows hold."""
     i0, i1, j0, j1 = nu, 0, nw, 0
     count = 0
-    lo_p, hi_p = big, -big                  # row r − 1, r and r + 1 before the margin cell
-    lo_c, hi_c = rows[0], rows[1]
     for r in range(nu):
-        lo_n, hi_n = big, -big
-        if r + 1 < nu:
-            lo_n, hi_n = rows[2 * r + 2], rows[2 * r + 3]
-        lo = max(min(min(lo_p, lo_c), lo_n) - 1.0, 0.0)
-        hi = min(max(max(hi_p, hi_c), hi_n) + 1.0, float(nw))
-        lo_p, hi_p, lo_c, hi_c = lo_c, hi_c, lo_n, hi_n
+        lo = max(rows[2 * r], 0.0)
+        hi = min(rows[2 * r + 1], float(nw))
         if hi <= lo:
             rows[2 * r] = nw
             rows[2 * r + 1] = 0
