@@ -317,8 +317,9 @@ def coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table):
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
      ne1, ne2, cosa, alpha, ia2, ib2, h11, h22, c, xt, zt, blen, du, dw, u0, w0, gox, goz, ge1x, ge1z, ge2x, ge2z,
      gd0x, gd0z, z_keel, z_deck, sigma, mu, springback, lcg_b, kg_b, shape, tab) = fr
-    su = -(e10 + Gy * e11 + Gz * e12) / sq
-    sw = -(e20 + Gy * e21 + Gz * e22) / sq
+    isq = 1.0 / sq                                   # one division for the five below
+    su = -(e10 + Gy * e11 + Gz * e12) * isq
+    sw = -(e20 + Gy * e21 + Gz * e22) * isq
     pu = ne1 + cosa * su                             # the depth's slope over the cell per unit u, w
     pw = ne2 + cosa * sw
     eps = abs(pu) * du + abs(pw) * dw
@@ -332,14 +333,14 @@ def coverage(fr, depth, sq, Gy, Gz, hyy, hyz, hzz, gss, table):
         gww += 2.0 * hyz * e21 * e22
         gus += hyz * (e11 * da2 + e12 * da1)
         gws += hyz * (e21 * da2 + e22 * da1)
-    suu = -(guu + 2.0 * gus * su + gss * su * su) / sq
-    sww = -(gww + 2.0 * gws * sw + gss * sw * sw) / sq
+    suu = -(guu + 2.0 * gus * su + gss * su * su) * isq
+    sww = -(gww + 2.0 * gws * sw + gss * sw * sw) * isq
     dm = depth + cosa * (suu * du * du + sww * dw * dw) / 24.0
     # the depth's curvature over the cell: how far the face departs from its tangent plane at a corner
     guw = hyy * e11 * e21 + hzz * e12 * e22
     if table:
         guw += hyz * (e11 * e22 + e12 * e21)
-    suw = -(guw + gus * sw + gws * su + gss * su * sw) / sq
+    suw = -(guw + gus * sw + gws * su + gss * su * sw) * isq
     cuu = cosa * suu
     cuw = cosa * suw
     cww = cosa * sww
@@ -386,7 +387,7 @@ def curved_coverage(depth, pu, pw, cuu, cuw, cww, du, dw):
 
 
 @jit(inline="always")
-def advancing_fraction(fr, su, sw, inx, iny, inz, gnorm, vn, vtx, vty, vtz, hyy, hyz, hzz, table):
+def advancing_fraction(fr, su, sw, inx, iny, inz, vn, vtx, vty, vtz, hyy, hyz, hzz, table):
     """Part of the cell that advances into the foam (v·n > 0), v·n taken linear over the cell:
     d(v·n)/du = (W × q_u)·n + v_t·(H q_u)/|G|, q_u = E1 + s_u d, H the front's Hessian."""
     (q0x, q0y, q0z, e10, e11, e12, e20, e21, e22, da0, da1, da2, nx, ny, nz, u0x, u0y, u0z, wx, wy, wz, depth_o,
@@ -404,9 +405,9 @@ def advancing_fraction(fr, su, sw, inx, iny, inz, gnorm, vn, vtx, vty, vtz, hyy,
         hu += hyz * (vty * quz + vtz * quy)
         hw += hyz * (vty * qwz + vtz * qwy)
     dvu = ((wy * quz - wz * quy) * inx + (wz * qux - wx * quz) * iny + (wx * quy - wy * qux) * inz
-           + hu / gnorm)
+           + hu * inx)                               # inx = 1/|G|
     dvw = ((wy * qwz - wz * qwy) * inx + (wz * qwx - wx * qwz) * iny + (wx * qwy - wy * qwx) * inz
-           + hw / gnorm)
+           + hw * inx)
     epsv = abs(dvu) * du + abs(dvw) * dw
     if epsv > 0.0:
         return min(max(0.5 + vn / epsv, 0.0), 1.0)
@@ -644,14 +645,14 @@ def element_load(i, j, fr, vreg, dold, depth, cov, dm, eps, ec, edge, s, sq, qx,
     # unit normal and relative velocity of the bulb point
     gnorm = math.sqrt(1.0 + Gy * Gy + Gz * Gz)
     inx = 1.0 / gnorm
-    iny = Gy / gnorm
-    inz = Gz / gnorm
+    iny = Gy * inx
+    inz = Gz * inx
     qz = qzr + zt
     vx = u0x + wy * qz - wz * qy
     vy = u0y + wz * qx - wx * qz
     vz = u0z + wx * qy - wy * qx
     vn = vx * inx + vy * iny + vz * inz
-    adv = advancing_fraction(fr, su, sw, inx, iny, inz, gnorm, vn, vx - vn * inx, vy - vn * iny, vz - vn * inz,
+    adv = advancing_fraction(fr, su, sw, inx, iny, inz, vn, vx - vn * inx, vy - vn * iny, vz - vn * inz,
                              hyy, hyz, hzz, table)
     if front and vn > 0.0 and depth < dold:          # back in its crater: springback until it passes its record
         front = False
