@@ -167,6 +167,24 @@ class FrontTable:
         Fy, Fz, _ = self.derivatives
         return float(np.sqrt(Fy ** 2 + Fz ** 2).max())
 
+    @functools.cached_property
+    def bilinear_deviation(self) -> float:
+        """A bound [m] of |F − F̄| over every cell, F̄ the bilinear interpolant of the cell's corner
+        values: the largest Bernstein coefficient of the difference (bicubic in the cell's (t, u); the
+        Bernstein polynomials are nonnegative and sum to one, so no value exceeds the largest
+        coefficient).  How far a point of the front between a cell's corners can lie from their
+        interpolation, which the kernel's footprint scan adds to the corners' box."""
+        a = self.coefficients                                       # (nz − 1, ny − 1, 4, 4), a[p, q] t^p u^q
+        p00, p10, p01, p11 = a[..., 0, 0], a[..., :, 0].sum(-1), a[..., 0, :].sum(-1), a.sum((-1, -2))
+        d = a.copy()
+        d[..., 0, 0] -= p00
+        d[..., 1, 0] -= p10 - p00
+        d[..., 0, 1] -= p01 - p00
+        d[..., 1, 1] -= p11 - p10 - p01 + p00
+        k = np.arange(4)
+        to_bernstein = np.array([[math.comb(r, q) / math.comb(3, q) if q <= r else 0.0 for q in k] for r in k])
+        return float(np.abs(np.einsum("kp,ijpq,lq->ijkl", to_bernstein, d, to_bernstein)).max())
+
 
 # ----------------------------------------------------------------------------- the shapes
 def _node_counts(extent_y: float, extent_z: float, h_y: float, h_z: float) -> tuple[int, int]:
@@ -505,7 +523,7 @@ def table_rows(tab: FrontTable) -> np.ndarray:
     head[L.BT_NY], head[L.BT_NZ] = tab.ny, tab.nz
     head[L.BT_HY], head[L.BT_Z0], head[L.BT_HZ] = tab.hy, tab.z0, tab.hz
     head[L.BT_XREF] = tab.x_ref
-    head[L.BT_SLOPE] = tab.slope_max
+    head[L.BT_DEV] = tab.bilinear_deviation
     blocks = [block_reduce(tab.F, L.BT_BLOCK, np.minimum), block_reduce(tab.F, L.BT_BLOCK, np.maximum),
               block_reduce(tab.cell_min, L.BT_BLOCK, np.minimum)]
     return np.concatenate([head, tab.coefficients.ravel(), tab.F.ravel(), tab.M.ravel(), tab.cell_min.ravel()]

@@ -101,7 +101,7 @@ def naive_footprint(tab, cs, gg, RBA):
     q0, e1, e2 = cs[L.CS_Q0:L.CS_Q0 + 3], cs[L.CS_E1:L.CS_E1 + 3], cs[L.CS_E2:L.CS_E2 + 3]
     y = np.arange(tab.ny) * tab.hy
     z = tab.z0 + np.arange(tab.nz) * tab.hz
-    step = (abs(e1[0]) + abs(e2[0])) * tab.slope_max * max(tab.hy, tab.hz)
+    step = (abs(e1[0]) + abs(e2[0])) * tab.bilinear_deviation
     du, u0 = gg[L.GG_DU], gg[L.GG_U0]
     nu, nw = int(gg[L.GG_NU]), int(gg[L.GG_NW])
     rows = {}
@@ -176,3 +176,27 @@ def test_the_footprint_is_the_full_scans_and_holds_every_point_in_the_side(table
     assert left_out > 0
     if tab.M.min() < 0.0:                       # the bulb-and-stem table has undescribed nodes: overruns seen
         assert 0 < overruns < 24
+
+
+def test_the_front_departs_from_its_cells_bilinear_interpolation_by_at_most_the_tables_bound(table):
+    """The footprint widens each cell's corner box by |E_x| × FrontTable.bilinear_deviation, the
+    largest Bernstein coefficient of F − F̄ (F̄ the bilinear interpolant of the cell's node values).
+    Oracle: NumPy's evaluation of the patches on 11 × 11 points of every cell against the node values'
+    bilinear interpolation: no point departs by more than the bound, and the bound is no looser than
+    4× the largest departure (measured 2.3× on the bulb-and-stem; the allowance it replaced, the
+    nodes' largest slope × the larger spacing, was 27× the largest departure there)."""
+    tab, _ = table
+    t = np.linspace(0.0, 1.0, 11)
+    yy = ((np.arange(tab.ny - 1)[:, None] + t[None, :]) * tab.hy).ravel()
+    zz = (tab.z0 + (np.arange(tab.nz - 1)[:, None] + t[None, :]) * tab.hz).ravel()
+    Y, Z = np.meshgrid(yy, zz)
+    F = tab.evaluate(Y, Z)[0]
+    j = np.repeat(np.arange(tab.ny - 1), t.size)[None, :]
+    i = np.repeat(np.arange(tab.nz - 1), t.size)[:, None]
+    ty = np.tile(t, tab.ny - 1)[None, :]
+    uz = np.tile(t, tab.nz - 1)[:, None]
+    N = tab.F
+    bilinear = ((1 - ty) * (1 - uz) * N[i, j] + ty * (1 - uz) * N[i, j + 1] + (1 - ty) * uz * N[i + 1, j]
+                + ty * uz * N[i + 1, j + 1])
+    worst = np.abs(F - bilinear).max()
+    assert 0.0 < worst <= tab.bilinear_deviation < 4.0 * worst

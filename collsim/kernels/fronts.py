@@ -19,7 +19,7 @@ Each function answers one question of the contact integrator (``collsim.kernels.
 import math
 
 from ._jit import jit
-from .layout import (BT_BLOCK, BT_CELL, BT_HEAD, BT_HY, BT_HZ, BT_NY, BT_NZ, BT_SLOPE, BT_XREF, BT_Z0, CS_DOFF, CS_E1,
+from .layout import (BT_BLOCK, BT_CELL, BT_DEV, BT_HEAD, BT_HY, BT_HZ, BT_NY, BT_NZ, BT_XREF, BT_Z0, CS_DOFF, CS_E1,
                      CS_E2, CS_NA, CS_Q0, CS_QM, CS_T, CS_TABLE, GG_DU, GG_DW, GG_NU, GG_NW, GG_U0, GG_W0, GG_Z_DECK,
                      GG_Z_KEEL)
 
@@ -343,7 +343,9 @@ def table_footprint(bw, o, gg, RBA, cs, rows, nodes):
     n_x·(x_ref − F) + n_y·y + n_z·z + d_off bounded above by the cell's lower bound of F and its
     corners' linear part (:func:`_cell_reach`; whole blocks of cells skipped by their own bound) —
     adds the grid box of its corners' (u, w), widened by what the front between the corners can
-    add, clipped to the grid: the crush cells its projection along the columns can overlap.  ``rows``
+    add (a point of the cell lies at its corners' bilinear interpolation in (u, w) but for its x,
+    which departs from theirs by at most the table's BT_DEV, ``collsim.bows.FrontTable.bilinear_deviation``),
+    clipped to the grid: the crush cells its projection along the columns can overlap.  ``rows``
     (2·n_u) receives per grid row i the columns [rows[2i], rows[2i + 1]) that hold the boxes crossing
     it (empty: n_w, 0); a column outside them is outside every reaching cell's box (the contact is
     not rectangular in the grid: a bulb below a stem), so no part of the front in the side lies in
@@ -365,9 +367,10 @@ def table_footprint(bw, o, gg, RBA, cs, rows, nodes):
     for k in range(nu):
         rows[2 * k] = big
         rows[2 * k + 1] = -big
-    # inside a cell the front lies up to slope·spacing behind its corners, which moves its (u, w) by
-    # that times the grid vectors' x components (small: the relative rotation of the ships)
-    step = (abs(cs[CS_E1]) + abs(cs[CS_E2])) * bw[o + BT_SLOPE] * max(hy, hz)
+    # inside a cell the front departs from its corners' bilinear interpolation by at most BT_DEV
+    # along x, which moves its (u, w) from the corners' interpolation by that times the grid vectors'
+    # x components (small: the relative rotation of the ships)
+    step = (abs(cs[CS_E1]) + abs(cs[CS_E2])) * bw[o + BT_DEV]
     grid_out = False
     overrun = False
     for b in range(cby * cbz):

@@ -177,7 +177,7 @@ BT_HY = _s.take()
 BT_Z0 = _s.take()
 BT_HZ = _s.take()
 BT_XREF = _s.take()         # body x of the foremost point; the front is x = x_ref − F(y, z)
-BT_SLOPE = _s.take()        # largest |∇F| over the nodes
+BT_DEV = _s.take()          # bound of |F − the bilinear interpolant of its cell's corners| over every cell [m]
 BT_HEAD = _s.n
 BT_CELL = 16                # coefficients per cell
 BT_BLOCK = 8                # nodes (cells) along each side of a block of the scans' bounds
