@@ -200,3 +200,39 @@ def test_the_front_departs_from_its_cells_bilinear_interpolation_by_at_most_the_
                 + ty * uz * N[i + 1, j + 1])
     worst = np.abs(F - bilinear).max()
     assert 0.0 < worst <= tab.bilinear_deviation < 4.0 * worst
+
+
+def _points_left_out(tab, rows, cell, rng, n_frames=24, per_cell=9):
+    """Front points in the side (per_cell × per_cell on every cell, both halves) that lie outside
+    their row's columns, summed over ``n_frames`` random frames of a crush grid of ``cell`` metres."""
+    c, s = math.cos(0.2), math.sin(0.2)
+    RBA = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+    t = np.linspace(0.0, 1.0, per_cell)
+    yy = (np.arange(tab.ny - 1)[:, None] + t[None, :]).ravel() * tab.hy
+    zz = tab.z0 + (np.arange(tab.nz - 1)[:, None] + t[None, :]).ravel() * tab.hz
+    Y, Z = np.meshgrid(np.concatenate([yy, -yy]), zz)
+    pts = np.stack([tab.x_ref - tab.evaluate(Y, Z)[0], Y, Z], axis=-1)
+    missed = 0
+    for n in normals(rng, n_frames):
+        cs, gg = frame(rng, tab, n)
+        gg[L.GG_DU] = gg[L.GG_DW] = cell
+        gg[L.GG_NU] = gg[L.GG_NW] = int(round(200.0 / cell))         # still ±100 m: nothing clipped
+        ranges = np.full(2 * int(gg[L.GG_NU]), -7.0)
+        table_footprint(rows, 0, gg, RBA, cs, ranges, np.full(FOOTPRINT_NODES, np.nan))
+        q = pts[pts @ n + cs[L.CS_DOFF] > 0.0] - cs[L.CS_Q0:L.CS_Q0 + 3]
+        iu = np.floor((q @ cs[L.CS_E1:L.CS_E1 + 3] - gg[L.GG_U0]) / cell).astype(int)
+        iw = np.floor((q @ cs[L.CS_E2:L.CS_E2 + 3] - gg[L.GG_W0]) / cell).astype(int)
+        missed += int(np.sum((iw < ranges[2 * iu]) | (iw >= ranges[2 * iu + 1])))
+    return missed
+
+
+def test_the_in_cell_allowance_keeps_every_point_of_the_front_in_its_rows_on_a_fine_grid(table):
+    """On crush cells of 3 mm (finer than any the packing sizes, so that a point's departure from its
+    table cell's corners moves it across grid lines), 81 points of every table cell: none of those in
+    the side lies outside its row's columns with the table's bound (BT_DEV); without the allowance
+    (BT_DEV = 0) some are lost (measured: 1 332 on the bulb-and-stem, 32 on the nearly bilinear lines plan)."""
+    tab, rows = table
+    assert _points_left_out(tab, rows, 0.003, np.random.default_rng(11)) == 0
+    bare = rows.copy()
+    bare[L.BT_DEV] = 0.0
+    assert _points_left_out(tab, bare, 0.003, np.random.default_rng(11)) > 0
