@@ -135,20 +135,27 @@ def naive_footprint(tab, cs, gg, RBA):
     return box + (False, overrun), rows
 
 
+#: B's rotation relative to A in the footprint tests (0.2 rad about y)
+RBA = np.array([[math.cos(0.2), 0.0, math.sin(0.2)], [0.0, 1.0, 0.0], [-math.sin(0.2), 0.0, math.cos(0.2)]])
+
+
+def front_points(tab, per_cell):
+    """Points of the front (A frame, x_ref − F by NumPy's evaluation of the patches) on per_cell ×
+    per_cell points of every cell, both halves of the bow."""
+    t = np.linspace(0.0, 1.0, per_cell)
+    yy = (np.arange(tab.ny - 1)[:, None] + t[None, :]).ravel() * tab.hy
+    zz = tab.z0 + (np.arange(tab.nz - 1)[:, None] + t[None, :]).ravel() * tab.hz
+    Y, Z = np.meshgrid(np.concatenate([yy, -yy]), zz)
+    return np.stack([tab.x_ref - tab.evaluate(Y, Z)[0], Y, Z], axis=-1)
+
+
 def test_the_footprint_is_the_full_scans_and_holds_every_point_in_the_side(table):
     """The box and the rows' column ranges are the naive scan's; every sampled front point in the side
     lies in its row's range (and so in the box); the ranges leave out part of the box (the contact is
     not a rectangle in the grid), which is what they are for."""
     tab, rows = table
     rng = np.random.default_rng(11)
-    c, s = math.cos(0.2), math.sin(0.2)
-    RBA = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-    t = np.linspace(0.0, 1.0, 5)
-    yy = (np.arange(tab.ny - 1)[:, None] + t[None, :]).ravel() * tab.hy
-    zz = tab.z0 + (np.arange(tab.nz - 1)[:, None] + t[None, :]).ravel() * tab.hz
-    Y, Z = np.meshgrid(np.concatenate([yy, -yy]), zz)
-    F = tab.evaluate(Y, Z)[0]
-    pts = np.stack([tab.x_ref - F, Y, Z], axis=-1)
+    pts = front_points(tab, 5)
     overruns = 0
     left_out = 0
     for n in normals(rng, 24):
@@ -205,13 +212,7 @@ def test_the_front_departs_from_its_cells_bilinear_interpolation_by_at_most_the_
 def _points_left_out(tab, rows, cell, rng, n_frames=24, per_cell=9):
     """Front points in the side (per_cell × per_cell on every cell, both halves) that lie outside
     their row's columns, summed over ``n_frames`` random frames of a crush grid of ``cell`` metres."""
-    c, s = math.cos(0.2), math.sin(0.2)
-    RBA = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-    t = np.linspace(0.0, 1.0, per_cell)
-    yy = (np.arange(tab.ny - 1)[:, None] + t[None, :]).ravel() * tab.hy
-    zz = tab.z0 + (np.arange(tab.nz - 1)[:, None] + t[None, :]).ravel() * tab.hz
-    Y, Z = np.meshgrid(np.concatenate([yy, -yy]), zz)
-    pts = np.stack([tab.x_ref - tab.evaluate(Y, Z)[0], Y, Z], axis=-1)
+    pts = front_points(tab, per_cell)
     missed = 0
     for n in normals(rng, n_frames):
         cs, gg = frame(rng, tab, n)
