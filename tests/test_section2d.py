@@ -4,12 +4,13 @@ import math
 import numpy as np
 import pytest
 from scipy.integrate import quad
-from scipy.special import exp1
+from scipy.special import exp1, expi
 
 from collsim.hydro.lewis import lewis_section
 from helpers import heave_added_mass_infinite
 from collsim.hydro.retardation import ogilvie_error
-from collsim.hydro.section2d import far_field_damping, first_irregular_frequency, panels_from_contour, solve_section
+from collsim.hydro.section2d import (EXP_E1_SERIES, exp_e1, far_field_damping, first_irregular_frequency,
+                                     panels_from_contour, solve_section)
 
 
 def semicircle(n=80):
@@ -32,6 +33,57 @@ def test_principal_value_integral_of_the_green_function_in_closed_form(Y, X):
     Z = Y + 1j * X
     closed = (np.exp(nu * Z) * exp1(nu * Z)).real - math.pi * math.exp(nu * Y) * math.sin(nu * abs(X))
     assert closed == pytest.approx(pv, rel=1e-6, abs=1e-9)
+
+
+def _exp_e1_by_quadrature(w):
+    """e^w·E1(w) = ∫0^∞ e^(−t)/(t + w) dt (|arg w| < π; DLMF 6.2.2), real and imaginary parts by quad."""
+    def part(f):
+        return quad(lambda t: f(np.exp(-t) / (t + w)), 0.0, 80.0, points=[max(1e-9, min(-w.real, 79.0))],
+                    limit=400, epsabs=0.0, epsrel=1e-12)[0]
+    return part(np.real) + 1j * part(np.imag)
+
+
+@pytest.mark.parametrize("r", [5.0, 0.999 * EXP_E1_SERIES, EXP_E1_SERIES, 41.0, 120.0, 900.0, 5000.0])
+@pytest.mark.parametrize("arg", [0.0, 0.05, 0.5, 0.85])
+def test_exp_e1_matches_its_integral_on_both_sides_of_the_series_radius(r, arg):
+    w = r * np.exp(1j * math.pi * arg)
+    assert complex(exp_e1(np.array([w]))[0]) == pytest.approx(_exp_e1_by_quadrature(w), rel=1e-10)
+
+
+@pytest.mark.parametrize("x", [45.0, 60.0, 300.0, 900.0])
+def test_exp_e1_on_the_cut_and_where_its_factors_overflow(x):
+    """Deep in the fluid at a high frequency w = νZ is far out on the negative real axis: there
+    e^w·E1(w) = −e^(−x)·Ei(x) − iπe^(−x) (scipy's E1 on the cut's upper side), whose real part is
+    PV∫0^∞ e^(−t)/(t − x) dt; beyond x ≈ 709 the product of the two factors is NaN."""
+    w = np.array([-x + 0j, -x + 1e-3j])
+    got = exp_e1(w)
+    if x < 700.0:
+        ref = -math.exp(-x) * expi(x) - 1j * math.pi * math.exp(-x)
+        assert got[0].real == pytest.approx(ref.real, rel=1e-12)
+        assert abs(got[0].imag - ref.imag) <= 1e-15 * abs(ref)
+    else:
+        with np.errstate(all="ignore"):
+            assert np.isnan(np.exp(w) * exp1(w)).all()             # the failure exp_e1 removes
+    # beyond t = 40 (and the pole at t = x ≥ 45) e^(−t) leaves less than 1e-17 of the value
+    pv = quad(lambda t: np.exp(-t) / (t - x), 0.0, 40.0, limit=400, epsabs=0.0, epsrel=1e-12)[0]
+    assert got[0].real == pytest.approx(pv, rel=1e-11)
+    assert complex(got[1]) == pytest.approx(_exp_e1_by_quadrature(w[1]), rel=1e-10)
+
+
+def test_a_narrow_deep_section_tends_to_its_infinite_frequency_limit():
+    """A Lewis section of breadth/draught 0.1 (a hull's end strip, or a hostile hull): at νT ≥ 400 its
+    deepest panels put νY below −709, where e^w·E1(w) was NaN.  The coefficients are finite, and
+    tend to those of the infinite-frequency Green function (ln r − ln r₁, solved without E1)."""
+    pan = panels_from_contour(lewis_section(0.1, 1.0, 0.8).contour(33))
+    inf = solve_section(pan, None, rho=1.0)
+    err = []
+    for nu_t in (100.0, 400.0, 2000.0):
+        r = solve_section(pan, math.sqrt(nu_t * 9.81), rho=1.0)
+        assert all(np.isfinite(r[k]) for k in ("a22", "a33", "a44", "a24", "b22", "b33", "b44", "b24"))
+        err.append(abs(r["a22"] / inf["a22"] - 1))
+        assert r["a33"] == pytest.approx(inf["a33"], rel=2e-2)
+    assert err[0] > err[1] > err[2]
+    assert err[2] < 2e-3
 
 
 def test_infinite_frequency_rectangles_and_semicircle():

@@ -6,7 +6,9 @@ import numpy as np
 import pytest
 
 import collsim
-from collsim.hydro.strip import hull_hydro, stations
+from collsim.errors import ScenarioError
+from collsim.hydro import strip
+from collsim.hydro.strip import hull_hydro, shape_path, stations
 from collsim.model import Ship
 from helpers import BASE
 
@@ -73,6 +75,49 @@ def test_coefficients_are_cached_on_disk_by_hull(tmp_path, monkeypatch):
     np.testing.assert_array_equal(first.A, again.A)
     hull_hydro(box(draught=4.0, mass=1025.0 * 100 * 20 * 4), 1025.0, 9.81, n_stations=6, n_freq=4)
     assert len(list((tmp_path / "hydro").glob("*.npz"))) == 2
+
+
+def test_a_hull_far_narrower_than_its_draught_gets_finite_coefficients(tmp_path, monkeypatch):
+    """breadth/draught 0.12 (a hostile hull the scenario checks let through with an explicit GM): the
+    top of its frequency range put its deepest panels where e^w·E1(w) was NaN, and the NaN reached
+    the retardation functions' transform (a traceback).  Finite now, and its retardation too."""
+    monkeypatch.setenv("COLLSIM_CACHE_DIR", str(tmp_path))
+    narrow = box(breadth=0.6, mass=1025.0 * 100 * 0.6 * 5, gyradius=(0.2, 25.0, 25.0))
+    hh = hull_hydro(narrow, 1025.0, 9.81, n_stations=6, n_freq=16, n_panels=16)
+    assert all(np.all(np.isfinite(a)) for a in (hh.A, hh.B, hh.A_inf))
+    assert np.all(np.isfinite(hh.retardation(hh.time_grid()[:50])))
+    assert hh.omega[-1] ** 2 / 9.81 * narrow.draught * 2 > 709          # the range reaches the old NaN
+
+
+def test_a_cached_file_that_is_damaged_or_not_finite_is_solved_again(tmp_path, monkeypatch):
+    monkeypatch.setenv("COLLSIM_CACHE_DIR", str(tmp_path))
+    b = box()
+    first = hull_hydro(b, 1025.0, 9.81, n_stations=6, n_freq=4, cache=False)
+    path = shape_path(b, 1025.0, n_stations=6, n_freq=4)
+    path.parent.mkdir(parents=True)
+    for bad in ("nan", "truncated"):
+        np.savez(path, omega=first.omega, A=first.A * np.nan, B=first.B, A_inf=first.A_inf, stations=first.stations)
+        if bad == "truncated":
+            path.write_bytes(path.read_bytes()[:200])
+        strip._LOADED.clear()
+        again = hull_hydro(b, 1025.0, 9.81, n_stations=6, n_freq=4)
+        np.testing.assert_array_equal(again.A, first.A)
+        strip._LOADED.clear()                      # and the file is the solved one now
+        np.testing.assert_array_equal(hull_hydro(b, 1025.0, 9.81, n_stations=6, n_freq=4).A, first.A)
+
+
+def test_a_section_the_panel_method_does_not_solve_is_an_error_naming_the_ship(tmp_path, monkeypatch):
+    monkeypatch.setenv("COLLSIM_CACHE_DIR", str(tmp_path))
+    real = strip._section_table
+
+    def broken(b, t, sigma, *a):
+        tab, inf = real(b, t, sigma, *a)
+        return {k: v * np.nan for k, v in tab.items()}, inf
+    monkeypatch.setattr(strip, "_section_table", broken)
+    with pytest.raises(ScenarioError) as e:
+        hull_hydro(box(key="struck"), 1025.0, 9.81, n_stations=6, n_freq=4)
+    assert e.value.key == "struck" and "not finite" in e.value.rule and "breadth/draught" in str(e.value)
+    assert not list(tmp_path.rglob("*.npz"))                # nothing cached
 
 
 def test_a_sweep_over_fillings_speeds_and_angles_fits_each_hull_once(monkeypatch):

@@ -40,6 +40,32 @@ from scipy.special import exp1
 
 GX, GW = np.polynomial.legendre.leggauss(8)
 
+#: |w| from which :func:`exp_e1` sums the asymptotic series instead of multiplying e^w by E1(w)
+EXP_E1_SERIES = 40.0
+#: terms of that series (its truncation error at |w| = 40 is 20!/40^21 ≈ 5e-16 of 1/|w|)
+EXP_E1_TERMS = 20
+
+
+def exp_e1(w: np.ndarray) -> np.ndarray:
+    """e^w·E1(w) for complex w with Im w ≥ 0 (scipy's principal E1, on the cut its upper side).
+
+    Deep in the fluid at a high frequency (w = νZ, Re w ≪ 0: a narrow, deep section's lower panels at
+    the top of its frequency range) e^w underflows and E1(w) overflows, and their product is NaN
+    where it is about 1/w.  From |w| = EXP_E1_SERIES on, the asymptotic series
+    Σ (−1)^n n!/w^(n+1) (DLMF 6.12.1, valid for |arg w| < 3π/2; on the cut it leaves out −iπe^w, below
+    1e-17 of the sum there) is summed instead, in Horner form in 1/w."""
+    w = np.asarray(w, dtype=complex)
+    far = np.abs(w) >= EXP_E1_SERIES
+    out = np.empty_like(w)
+    near = ~far
+    out[near] = np.exp(w[near]) * exp1(w[near])
+    u = 1.0 / w[far]
+    acc = np.ones_like(u)
+    for k in range(EXP_E1_TERMS, 0, -1):
+        acc = 1.0 - k * u * acc
+    out[far] = u * acc
+    return out
+
 
 @dataclass(frozen=True)
 class Panels:
@@ -133,7 +159,7 @@ def _source_field(fp, fn, sa, sb, nu: float | None, own: bool = False, surface: 
                 # other: a vertical side's own points)
                 Z = Y + 1j * np.abs(X)
                 w = nu * Z
-                ew = np.exp(w) * exp1(w)
+                ew = exp_e1(w)
                 # remainder −2Re[e^{w}E1(w) + ln w] and the wave terms 2π e^{νY}(sin ν|X| + i cos νX)
                 rem = -2.0 * (ew + np.log(w)).real
                 wave = 2.0 * math.pi * np.exp(nu * Y) * (np.sin(nu * np.abs(X)) + 1j * np.cos(nu * X))

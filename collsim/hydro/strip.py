@@ -34,12 +34,14 @@ import json
 import logging
 import math
 import os
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from .._atomic import write_atomic
+from ..errors import ScenarioError
 
 from .lewis import lewis_section
 from .retardation import ogilvie_added_mass, retardation
@@ -259,14 +261,14 @@ def canonical_hydro(nd, dxl, zgl, live, n_freq=64, n_panels=32, top=4.0, cache=T
     if cache and path in _LOADED:
         return _LOADED[path]
     if cache and path.exists():
-        d = np.load(path)
-        hh = _LOADED[path] = HullHydro(omega=d["omega"], A=d["A"], B=d["B"], A_inf=d["A_inf"],
-                                       stations=d["stations"])
-        return hh
+        hh = _read_cached(path)
+        if hh is not None:
+            _LOADED[path] = hh
+            return hh
     if not interpolated:
         log.info("computing the radiation coefficients of the %s hull (once per hull shape, about 16 s; cached in %s)",
                  who or "a", path.parent)
-    A, Bm, Ai = _strip_sums(st[live], dx, zg, omegas, REF_RHO, REF_G, n_panels, interpolated=interpolated)
+    A, Bm, Ai = _strip_sums(st[live], dx, zg, omegas, REF_RHO, REF_G, n_panels, interpolated=interpolated, who=who)
     hh = HullHydro(omega=omegas, A=A, B=Bm, A_inf=Ai, stations=st)
     if cache:
         if len(_LOADED) > 4096:
@@ -280,9 +282,34 @@ def canonical_hydro(nd, dxl, zgl, live, n_freq=64, n_panels=32, top=4.0, cache=T
     return hh
 
 
-def _strip_sums(strips, dx, zg, omegas, rho, g, n_panels, interpolated=False):
+def _read_cached(path: Path) -> HullHydro | None:
+    """A hull shape's cached coefficients, or None for a file that cannot be read or holds a value
+    that is not finite (damaged, or written before a section's solve was made finite): solved again."""
+    try:
+        with np.load(path) as d:
+            hh = HullHydro(omega=d["omega"], A=d["A"], B=d["B"], A_inf=d["A_inf"], stations=d["stations"])
+    except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
+        return None
+    if not all(np.all(np.isfinite(a)) for a in (hh.omega, hh.A, hh.B, hh.A_inf)):
+        return None
+    return hh
+
+
+def _finite_section(tab, inf, b, t, sigma, who):
+    """Raise a ScenarioError naming the ship when a strip's section coefficients are not all finite
+    (the panel method did not solve it): never a NaN into the memory fits or the kernel."""
+    if all(np.all(np.isfinite(v)) for v in (*tab.values(), *inf.values())):
+        return
+    raise ScenarioError(who or "ship", "strip theory's panel method gave radiation coefficients that are not "
+                        "finite for one of the hull's sections",
+                        f"a section of breadth/draught {b / t:.4g}, area coefficient {sigma:.4g}",
+                        "a hull whose sections the panel method solves (docs/model.md §3)")
+
+
+def _strip_sums(strips, dx, zg, omegas, rho, g, n_panels, interpolated=False, who=""):
     """The strips' 2-D coefficients integrated about the COG (``zg`` its height above the waterline);
-    ``interpolated``: each strip from the section table where it lies inside it."""
+    ``interpolated``: each strip from the section table where it lies inside it.  ``who`` names the
+    ship in the error a section that is not solved raises (:func:`_finite_section`)."""
     use_table = interpolated and load_table() is not None
     n_freq = len(omegas)
     A = np.zeros((n_freq, 6, 6))
@@ -296,6 +323,7 @@ def _strip_sums(strips, dx, zg, omegas, rho, g, n_panels, interpolated=False):
                 done[k] = interpolated_section(b, t, sig, omegas, rho, g)
             else:
                 done[k] = _section_table(b, t, sig, omegas, rho, g, n_panels)
+            _finite_section(*done[k], b, t, sig, who)
         tab, inf = done[k]
         for target, src, pre in ((A, tab, "a"), (Bm, tab, "b"), (Ai, inf, "a")):
             s22, s33 = src[pre + "22"], src[pre + "33"]
