@@ -153,14 +153,10 @@ class FrontTable:
 
     @functools.cached_property
     def cell_min(self) -> np.ndarray:
-        """(nz − 1, ny − 1): a lower bound of F over each cell's patch (sampled 7 × 7, less 5 % of the
-        patch's sampled range): no point of the cell lies further forward."""
-        t = np.linspace(0.0, 1.0, 7)
-        P = np.arange(4)
-        T = t[:, None] ** P                                        # (7, 4)
-        vals = np.einsum("sp,ijpq,rq->ijsr", T, self.coefficients, T)
-        lo, hi = vals.min(axis=(2, 3)), vals.max(axis=(2, 3))
-        return lo - 0.05 * (hi - lo)
+        """(nz − 1, ny − 1): a lower bound of F over each cell's patch — its least Bernstein coefficient
+        (:func:`_bernstein`: no value of the patch is below it, and it is the corner value where a
+        corner is the least): no point of the cell lies further forward."""
+        return _bernstein(self.coefficients).min(axis=(-1, -2))
 
     @functools.cached_property
     def slope_max(self) -> float:
@@ -181,9 +177,18 @@ class FrontTable:
         d[..., 1, 0] -= p10 - p00
         d[..., 0, 1] -= p01 - p00
         d[..., 1, 1] -= p11 - p10 - p01 + p00
-        k = np.arange(4)
-        to_bernstein = np.array([[math.comb(r, q) / math.comb(3, q) if q <= r else 0.0 for q in k] for r in k])
-        return float(np.abs(np.einsum("kp,ijpq,lq->ijkl", to_bernstein, d, to_bernstein)).max())
+        return float(np.abs(_bernstein(d)).max())
+
+
+#: power basis t^p (p = 0…3) to the cubic Bernstein basis on [0, 1]: b_r = Σ_p C(r, p)/C(3, p)·a_p
+_TO_BERNSTEIN = np.array([[math.comb(r, p) / math.comb(3, p) if p <= r else 0.0 for p in range(4)] for r in range(4)])
+
+
+def _bernstein(a: np.ndarray) -> np.ndarray:
+    """The bicubic Bernstein coefficients (…, 4, 4) of patches given by their power coefficients a[…, p, q]
+    of t^p u^q on the unit cell: the Bernstein polynomials are nonnegative and sum to one, so every
+    value of a patch lies between its least and its largest coefficient."""
+    return np.einsum("kp,...pq,lq->...kl", _TO_BERNSTEIN, a, _TO_BERNSTEIN)
 
 
 # ----------------------------------------------------------------------------- the shapes

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import collsim
-from collsim.bows import front_table, table_rows
+from collsim.bows import _bernstein, front_table, table_rows
 from collsim.kernels import layout as L
 from collsim.kernels.fronts import FOOTPRINT_NODES, deepest_node, table_footprint
 from collsim.model import scenario_from_dict
@@ -207,6 +207,32 @@ def test_the_front_departs_from_its_cells_bilinear_interpolation_by_at_most_the_
                 + ty * uz * N[i + 1, j + 1])
     worst = np.abs(F - bilinear).max()
     assert 0.0 < worst <= tab.bilinear_deviation < 4.0 * worst
+
+
+def test_no_point_of_a_cell_lies_forward_of_its_cell_min(table):
+    """The reach test passes over a cell whose cell_min (its least Bernstein coefficient) is beyond the
+    side.  Oracle: NumPy's evaluation of each patch on 41 × 41 points: none below cell_min, which is
+    within 2 mm of the sampled least value (the sampled bound it replaced, 7 × 7 points less 5 % of
+    the range, was up to 4.3 cm below it on the bulb-and-stem and no proof between samples)."""
+    tab, _ = table
+    t = np.linspace(0.0, 1.0, 41)
+    T = t[:, None] ** np.arange(4)
+    least = np.einsum("sp,ijpq,rq->ijsr", T, tab.coefficients, T).min(axis=(2, 3))
+    assert np.all(tab.cell_min <= least + 1e-12)
+    assert np.max(least - tab.cell_min) < 2e-3
+
+
+def test_the_bernstein_bound_holds_for_any_patch_and_is_exact_at_a_least_corner():
+    rng = np.random.default_rng(7)
+    a = rng.normal(size=(400, 4, 4))
+    t = np.linspace(0.0, 1.0, 61)
+    T = t[:, None] ** np.arange(4)
+    vals = np.einsum("sp,kpq,rq->ksr", T, a, T)
+    b = _bernstein(a)
+    assert np.all(b.min(axis=(1, 2)) <= vals.min(axis=(1, 2)) + 1e-12)
+    assert np.all(b.max(axis=(1, 2)) >= vals.max(axis=(1, 2)) - 1e-12)
+    mono = np.abs(a)                                  # increasing in t and u: the least value at (0, 0)
+    np.testing.assert_allclose(_bernstein(mono).min(axis=(1, 2)), mono[:, 0, 0], rtol=0, atol=1e-15)
 
 
 def _points_left_out(tab, rows, cell, rng, n_frames=24, per_cell=9):
