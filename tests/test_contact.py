@@ -211,3 +211,47 @@ def test_bow_overrun_and_grid_exceeded_are_flagged():
     far = h.gg[L.GG_NU] * h.gg[L.GG_DU]
     _, d = h.eval(h.state(shift=h.axis * 0.02 + np.array([far, 0, 0]), vel=h.axis * 0.5))
     assert d[L.CD_GRID_OUT] == 1.0
+
+
+def test_the_crush_grid_is_set_up_row_by_row_as_contact_reaches_it():
+    """A case's grid is allocated empty and its rows set up when a footprint first reaches them
+    (contact.ready_rows), keeping one interval of rows set up; the end-of-run scans read only that
+    interval.  Here the rows outside it hold NaN: the crushed volume and the layers' volumes are
+    those of the fully set-up grid with the same depths, and a row is never set up twice."""
+    from collsim.kernels.contact import VIRGIN, crushed_volume, ready_rows
+    from collsim.kernels.sides import layer_volumes
+
+    nu, nw = 20, 6
+    gg = np.zeros(L.N_GRID)
+    gg[L.GG_DU] = gg[L.GG_DW] = 0.1
+    gg[L.GG_N], gg[L.GG_D0] = 1.0, 1.0
+    grid = np.full((nu, nw, L.N_GRID_FIELDS), np.nan)
+    ready_rows(gg, grid, 5, 8)
+    assert (gg[L.GG_ROW_LO], gg[L.GG_ROW_HI]) == (5, 8)
+    np.testing.assert_array_equal(grid[5:8, :, L.GR_DEPTH], VIRGIN)
+    np.testing.assert_array_equal(grid[5:8, :, L.GR_SECTION], 0.0)
+    np.testing.assert_array_equal(grid[5:8, :, L.GR_SKIP], VIRGIN)
+    np.testing.assert_array_equal(grid[5:8, :, L.GR_SKIP_R], VIRGIN)
+    assert np.isnan(grid[:5]).all() and np.isnan(grid[8:]).all()
+    grid[6, 2, L.GR_DEPTH], grid[6, 2, L.GR_SECTION] = 0.3, 1.0       # a crushed column
+    ready_rows(gg, grid, 10, 12)                                      # the rows between are set up too
+    ready_rows(gg, grid, 2, 4)
+    ready_rows(gg, grid, 6, 7)                                        # already set up: left as it is
+    assert (gg[L.GG_ROW_LO], gg[L.GG_ROW_HI]) == (2, 12)
+    assert np.isnan(grid[:2]).all() and np.isnan(grid[12:]).all()
+    assert not np.isnan(grid[2:12]).any()
+    assert grid[6, 2, L.GR_DEPTH] == 0.3
+    grid[11, 0, L.GR_DEPTH], grid[11, 0, L.GR_SECTION] = 0.5, 0.4
+    full = np.where(np.isnan(grid), VIRGIN, grid)
+    full[:, :, L.GR_SECTION] = np.where(np.isnan(grid[:, :, L.GR_SECTION]), 0.0, grid[:, :, L.GR_SECTION])
+    whole = gg.copy()
+    whole[L.GG_ROW_LO], whole[L.GG_ROW_HI] = 0, nu
+    assert crushed_volume(gg, grid) == crushed_volume(whole, full) == pytest.approx((0.3 + 0.5 * 0.4) * 0.01)
+    cp = np.zeros(L.N_CASE)
+    cp[L.CP_LAYERS] = 2
+    cp[L.CP_LAYER_END], cp[L.CP_LAYER_END + 1] = 0.2, 1.0
+    a, b = np.zeros(2), np.zeros(2)
+    layer_volumes(gg, grid, cp, a, 0)
+    layer_volumes(whole, full, cp, b, 0)
+    np.testing.assert_array_equal(a, b)
+    assert a == pytest.approx([(0.2 + 0.4 * 0.2) * 0.01, (0.1 + 0.4 * 0.3) * 0.01])

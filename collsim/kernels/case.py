@@ -29,11 +29,11 @@ import numpy as np
 from ._jit import borrow, jit
 from .complementary import (beam_energy, beam_rhs, max_wave_ratio, mode_shape, slosh_energies, slosh_rhs,
                             slosh_wrench)
-from .contact import VIRGIN, contact_eval, crushed_volume, friction_vreg
+from .contact import contact_eval, crushed_volume, friction_vreg
 from .fronts import FOOTPRINT_NODES, table_size
 from .hydro import drag_wrench, restoring_wrench
 from .integrator import N_STAGES, dp5_error_norm, dp5_solution, dp5_stage_state
-from .layout import (BOW_TABLE, GR_SECTION, N_GRID_FIELDS, SH_BOW_TAB, CP_FC_X, CP_FC_Y, CP_GLANCING, CP_GRID_DU, CP_GRID_DW, CP_GRID_HU, CP_GRID_HW,
+from .layout import (BOW_TABLE, N_GRID_FIELDS, SH_BOW_TAB, CP_FC_X, CP_FC_Y, CP_GLANCING, CP_GRID_DU, CP_GRID_DW, CP_GRID_HU, CP_GRID_HW,
                      CP_GRID_ZA, SH_BOW_SHAPE, N_DOF, S_PHI, S_PSI, S_R, S_V, S_Y, S_Z, BALANCE_LIMIT, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN,
                      CD_FT, CD_FX, CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_TIP_X, CD_TIP_Y, CD_TIP_Z,
                      CD_SKIPPED, CD_VISITED, CD_VN, CP_ANGLE, CP_DRAG, CP_DT, CP_END_DWELL, CP_MIDPOINT_CONTACT, CP_N_ELEMENTS, CP_N_STEPS,
@@ -673,8 +673,7 @@ def simulate_case(sa, sb, cp, osc, mem, ss, bw, out, path, ts):
     gg = np.zeros(N_GRID)
     initial_state(sa, sb, cp, y)
     nu, nw = grid_geometry(sa, sb, cp, gg)
-    grid = np.full((nu, nw, N_GRID_FIELDS), VIRGIN)      # [..., 0] the crushed depth, [..., 1] the crushed part of the section
-    grid[:, :, GR_SECTION] = 0.0
+    grid = np.empty((nu, nw, N_GRID_FIELDS))     # the crush history: its rows set up as contact first reaches them
     cs = contact_scratch(sa, bw, nu)
     ws = (gg, grid, np.zeros(N_HELD), np.zeros(N_DIAG), np.zeros((N_ROT, 3, 3)), cs, np.zeros(N_WK))
     case = (sa, sb, cp, osc, ss)

@@ -81,7 +81,7 @@ from .sides import (covered_length, family_lines, cumulative_pressure, has_membe
                     member_density, rupture_begin, rupture_end)
 from .fronts import (FOOTPRINT_NODES, edge_fraction, face_point_table, grid_box, rows_offset, table_deepest, table_footprint,
                      table_heights)
-from .layout import (BOW_TABLE, CD_SKIPPED, CP_COLUMN_SKIP, CS_SKIP_BEND, CS_SKIP_DM, CS_SKIP_DW, CS_SKIP_M, CS_SKIP_N,
+from .layout import (BOW_TABLE, CD_SKIPPED, GG_ROW_HI, GG_ROW_LO, CP_COLUMN_SKIP, CS_SKIP_BEND, CS_SKIP_DM, CS_SKIP_DW, CS_SKIP_M, CS_SKIP_N,
                      CS_SKIP_R, CS_SKIP_TIP, CS_SKIP_W, CS_SKIPPED, CS_MEMBER_E,
                      GR_DEPTH, GR_SECTION, GR_SKIP, GR_SKIP_R, BT_XREF, CS_BEYOND, CS_DOFF, CS_TABLE, CS_PEN, SH_BOW_SHAPE, N_DOF, G_X, G_Y, G_Z, G_K, G_M, G_N, S_P, S_Q, S_R, S_U, S_V, S_W, S_Y, S_Z, BEAM_P, BEAM_PD, CD_ACTIVE, CD_DX_MAX, CD_DX_MIN, CD_DZ_MAX, CD_DZ_MIN, CD_FN, CD_FT, CD_FX,
                      CD_GRID_OUT, CD_MX, CD_NSUM, CD_OVERRUN, CD_PEN, CD_QX, CD_TIP_X, CD_TIP_Y, CD_TIP_Z, CD_VISITED,
@@ -1042,6 +1042,7 @@ def contact_eval(y, case, ws, update):
     if update:                                     # read by the column loop where it may pass columns over
         skip_budget(sa, gg, cs, Rs[R_BA], y)
     if i1 > i0 and j1 > j0:
+        ready_rows(gg, grid, i0, i1)
         fr = load_frame(sa, sb, cp, gg, cs)
         integrate_columns(i0, i1, j0, j1, grid, update, vreg, fr, cs, cp, sa[SH_BOW_SHAPE] == BOW_TABLE,
                           cp[CP_LAYERS] > 0.0)
@@ -1163,13 +1164,42 @@ def _wrench_on_b(RBA, RABt, Fx, Fy, Fz, Mx, My, Mz, held, o):
 
 
 @jit
+def ready_rows(gg, grid, i0, i1):
+    """Set up the crush grid's rows i0:i1 that are not yet (every column VIRGIN, nothing of its section
+    crushed, never passed over), keeping the rows set up one interval [GG_ROW_LO, GG_ROW_HI) — the
+    rows between two footprints too.  A case's grid spans the bow's whole section and the sliding
+    allowance at the patch's resolution (tens of thousands of columns, about 1.6 MB on the model-scale
+    cases), of which a contact reaches a few hundred: the rows it never reaches are never written or
+    read (the grid is allocated empty; every reader loops over that interval)."""
+    lo, hi = int(gg[GG_ROW_LO]), int(gg[GG_ROW_HI])
+    if hi <= lo:
+        lo = hi = i0
+    new_lo, new_hi = min(lo, i0), max(hi, i1)
+    for i in range(new_lo, lo):
+        _virgin_row(grid, i)
+    for i in range(hi, new_hi):
+        _virgin_row(grid, i)
+    gg[GG_ROW_LO] = new_lo
+    gg[GG_ROW_HI] = new_hi
+
+
+@jit(inline="always")
+def _virgin_row(grid, i):
+    for j in range(grid.shape[1]):
+        grid[i, j, GR_DEPTH] = VIRGIN
+        grid[i, j, GR_SECTION] = 0.0
+        grid[i, j, GR_SKIP] = VIRGIN
+        grid[i, j, GR_SKIP_R] = VIRGIN
+
+
+@jit
 def crushed_volume(gg, grid):
     """Volume of side material the bulb passed through [m³]: Σ over the columns of the recorded depth
     (positive part) × the crushed part of the section (``grid[i, j, GR_SECTION]``: 1 but where a table bow's
     deck or lowest line crossed the cell) / cos(column, side normal) × the column's section Δu·Δw."""
     cosa = abs(gg[GG_N] * gg[GG_D0] + gg[GG_N + 1] * gg[GG_D0 + 1] + gg[GG_N + 2] * gg[GG_D0 + 2])
     acc = 0.0
-    for i in range(grid.shape[0]):
+    for i in range(int(gg[GG_ROW_LO]), int(gg[GG_ROW_HI])):         # the rows set up (ready_rows)
         for j in range(grid.shape[1]):
             if grid[i, j, GR_DEPTH] > 0.0:
                 acc += grid[i, j, GR_DEPTH] * grid[i, j, GR_SECTION]

@@ -400,6 +400,8 @@ GG_NW = _s.take()
 GG_Z_KEEL = _s.take()       # B's keel and deck, B frame z [m]
 GG_Z_DECK = _s.take()
 GG_PHI_C = _s.take()        # bending mode shape φ at the current contact point (set by each contact evaluation)
+GG_ROW_LO = _s.take()       # the crush grid's rows set up so far, [GG_ROW_LO, GG_ROW_HI) (contact.ready_rows);
+GG_ROW_HI = _s.take()       #  the others are never read
 N_GRID = _s.n
 
 # ---------------------------------------------------------------- crush history, per column (i, j)

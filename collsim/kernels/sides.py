@@ -27,7 +27,7 @@ cell where the depth does (``family_lines``).  The same for the stringers, the p
 import math
 
 from ._jit import jit
-from .layout import (GR_DEPTH, GR_SECTION, CP_BREACH_INNER, CP_BREACH_OUTER, CP_DT, CP_LAYER_END, CP_LAYER_MEMBER, CP_LAYER_P,
+from .layout import (GG_ROW_HI, GG_ROW_LO, GR_DEPTH, GR_SECTION, CP_BREACH_INNER, CP_BREACH_OUTER, CP_DT, CP_LAYER_END, CP_LAYER_MEMBER, CP_LAYER_P,
                      CP_LAYER_PLATING, CP_LAYER_RESIDUAL, CP_LAYERS, CP_SIGMA, CP_STR_Q, CP_STR_S,
                      CP_STR_Z, CP_WEB_Q, CP_WEB_S, CP_WEB_X, CS_LAYER_H1, CS_LAYER_H2, CS_LAYER_V, CS_LAYER_V0,
                      CS_MEMBER_E, CS_RUPT_N, CS_RUPTURED, GG_D0, GG_DU, GG_DW, GG_N, N_MEMBERS, OUT_CRUSHED_VOLUME, OUT_MEMBER_E, OUT_PLATING_V)
@@ -226,7 +226,7 @@ def layer_volumes(gg, grid, cp, dst, o):
     cosa = abs(gg[GG_N] * gg[GG_D0] + gg[GG_N + 1] * gg[GG_D0 + 1] + gg[GG_N + 2] * gg[GG_D0 + 2])
     for k in range(n):
         dst[o + k] = 0.0
-    for i in range(grid.shape[0]):
+    for i in range(int(gg[GG_ROW_LO]), int(gg[GG_ROW_HI])):         # the rows set up (contact.ready_rows)
         for j in range(grid.shape[1]):
             d = grid[i, j, GR_DEPTH]
             f = grid[i, j, GR_SECTION]
