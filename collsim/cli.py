@@ -32,7 +32,9 @@ def _fail(exc: BaseException, debug: bool) -> None:
 
 
 def _guard(fn):
-    """Map CollsimError to a one-line message and exit code 2; --debug shows the traceback."""
+    """Map CollsimError to a one-line message and exit code 2; any other exception — a bug of
+    collsim's, whatever the input — to one line that says so and exit code 1; --debug shows the
+    traceback.  Click's own (usage errors, exits, aborts) pass through."""
     import functools
 
     @functools.wraps(fn)
@@ -42,6 +44,15 @@ def _guard(fn):
             return fn(*args, **kwargs)
         except CollsimError as exc:
             _fail(exc, debug)
+        except (click.exceptions.ClickException, click.exceptions.Exit, click.exceptions.Abort):
+            raise
+        except Exception as exc:
+            if debug:
+                traceback.print_exception(exc)
+            click.echo(f"error: internal error, not a fault of the input ({type(exc).__name__}: {exc}); "
+                       f"collsim {__version__} — please report it with the input and the output of --debug",
+                       err=True)
+            sys.exit(1)
     return wrapper
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import re
 
+import numpy as np
 import pandas as pd
 import pytest
 from click.testing import CliRunner
@@ -115,3 +116,27 @@ def test_an_unreachable_scheduler_is_one_line_and_the_folder_resumes(tmp_path):
     assert not [p for p in out.rglob("*") if ".tmp" in p.name]
     res = CliRunner().invoke(main, ["sweep", str(sweep), "--out", str(out), "--resume", "--quiet"])
     assert res.exit_code == 0 and collsim.read_results(out).attrs["complete"]
+
+
+def test_a_ship_far_narrower_than_its_draught_runs_to_finite_numbers(tmp_path, monkeypatch):
+    """breadth/draught 0.12 with an explicit GM (the checks let it through): the strip theory's
+    free-surface Green function was NaN on its deepest panels at the top of the hull's frequency
+    range, and the run ended in a traceback from the retardation transform.  Now it runs, its energies
+    balance, and nothing in its rows is NaN but what is NaN by definition."""
+    monkeypatch.setenv("COLLSIM_CACHE_DIR", str(tmp_path / "cache"))       # solved here, not read
+    text = OBL.read_text()
+    for pattern, repl in ((r"^breadth = 0\.234$", "breadth = 0.007"), (r"^mass = 25\.72$", "mass = 0.77"),
+                          (r"^gyradius = \[0\.089, 0\.57, 0\.57\]$", "gyradius = [0.003, 0.57, 0.57]\ngm_t = 0.005")):
+        text, n = re.subn(pattern, repl, text, count=1, flags=re.M)
+        assert n == 1, pattern
+    path = tmp_path / "narrow.toml"
+    path.write_text(text)
+    res = CliRunner().invoke(main, ["run", str(path), "--out", str(tmp_path / "out"), "--no-timeseries", "--quiet"])
+    assert res.exit_code == 0 and "Traceback" not in res.output, res.output
+    e = pd.read_parquet(tmp_path / "out" / "energy.parquet")
+    p = pd.read_parquet(tmp_path / "out" / "penetration.parquet")
+    assert e.status.iloc[0] == "ok"
+    assert e.deformation_energy.iloc[0] > 0 and p.max_penetration.iloc[0] > 0
+    assert abs(e.energy_balance_error.iloc[0]) < 1e-9
+    assert all(np.isfinite(e[c].iloc[0]) for c in ("radiation_damping_work_striking", "radiation_damping_work_struck"))
+    assert e.radiation_damping_work_striking.iloc[0] > 0

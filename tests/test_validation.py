@@ -135,6 +135,30 @@ def test_debug_shows_the_traceback(tmp_path):
     assert "Traceback" in res.output and "collision.angle" in res.output
 
 
+def test_a_bug_is_one_line_that_says_so_and_exit_code_1(tmp_path, monkeypatch):
+    """An exception that is not collsim's own (a fault of the code, whatever the input) is reported in
+    one line naming it, exit code 1 (2 is for bad input); --debug adds the traceback; a usage error
+    is still click's."""
+    import collsim.single
+
+    def broken(*a, **k):
+        raise ValueError("cannot convert float NaN to integer")
+    monkeypatch.setattr(collsim.single, "simulate", broken)
+    path = tmp_path / "ok.toml"
+    path.write_text(TEXT)
+    args = ["run", str(path), "--out", str(tmp_path / "o"), "--quiet"]
+    res = CliRunner().invoke(main, args)
+    assert res.exit_code == 1, res.output
+    line = res.output.strip()
+    assert "\n" not in line and "Traceback" not in line
+    assert line.startswith("error: internal error") and "ValueError: cannot convert float NaN" in line
+    res = CliRunner().invoke(main, ["--debug", *args])
+    assert res.exit_code == 1 and "Traceback" in res.output and "broken" in res.output
+    assert not (tmp_path / "o").exists()
+    res = CliRunner().invoke(main, ["run", str(path), "--out", str(tmp_path / "o"), "--plot", "--no-timeseries"])
+    assert res.exit_code == 2 and "Usage:" in res.output
+
+
 def test_missing_file_and_directory(tmp_path):
     for target in (tmp_path / "nope.toml", tmp_path):
         res = CliRunner().invoke(main, ["validate", str(target)])
